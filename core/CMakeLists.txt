@@ -1,15 +1,45 @@
-# core/: pure C11 kernel, no Lua.  Every .c here is part of the library.
-file(GLOB BL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
-add_library(blcore STATIC ${BL_CORE_SOURCES})
-target_include_directories(blcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blcore PUBLIC bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
-target_compile_definitions(blcore PRIVATE BL_VERSION="${PROJECT_VERSION}")
+# core/: pure C11 kernel, no Lua, in layers (docs/architecture.md).  Each folder is a static
+# library whose PUBLIC include directory is the folder itself, and it links only the layers
+# below it, so a header of a higher or sibling layer is not on its include path: the compiler
+# refuses, e.g., an FE header included from core/mbs/.  tests/check_layers.py checks the same
+# table on the sources.
+#
+#   base    core/*.c        ctx, progress, vec3, shared helpers        (nothing)
+#   fe      core/fe/        model, mesher, elements, assembly, statics base
+#   io      core/io/        .inp / .msh readers, .inp / .vtu writers   base fe
+#   modal   core/modal/     modal solver, Sturm check, modal basis     base fe
+#   contact core/contact/   profiles, Hertz, creep, ECFA, rail curve   base
+#   mbs     core/mbs/       rigid/FFR bodies, joints, forces, ODE      base
+#   sim     core/sim/       coupled runs (FE-side basis -> dynamics)   all of the above
+file(GLOB BL_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+add_library(blbase STATIC ${BL_BASE_SOURCES})
+target_include_directories(blbase PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(blbase PUBLIC m)
+
+# bl_layer(NAME dep...): the static library bl<NAME> from core/<NAME>/*.c seeing only deps.
+function(bl_layer name)
+  file(GLOB src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.c)
+  add_library(bl${name} STATIC ${src})
+  target_include_directories(bl${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  target_link_libraries(bl${name} PUBLIC ${ARGN})
+endfunction()
+
+bl_layer(fe      blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+bl_layer(io      blfe blbase)
+bl_layer(modal   blfe blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+bl_layer(contact blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+bl_layer(mbs     blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+bl_layer(sim     blmbs blcontact blmodal blio blfe blbase)
 
 # MUMPS (sequential) gives the inertia of the indefinite K - s M for the Sturm completeness
 # check of the modal solver: it pivots (1x1/2x2) and is BLAS-3, where CHOLMOD's simplicial
 # LDL' is unpivoted and ~15x slower.  Installed by tools/setup.sh (libmumps-seq-dev).
 find_library(DMUMPS_SEQ_LIBRARY dmumps_seq REQUIRED)
 find_path(DMUMPS_INCLUDE_DIR dmumps_c.h REQUIRED)
-target_include_directories(blcore PRIVATE ${DMUMPS_INCLUDE_DIR})
-target_compile_definitions(blcore PRIVATE BL_HAVE_MUMPS)
-target_link_libraries(blcore PUBLIC ${DMUMPS_SEQ_LIBRARY})
+target_include_directories(blmodal PRIVATE ${DMUMPS_INCLUDE_DIR})
+target_compile_definitions(blmodal PRIVATE BL_HAVE_MUMPS)
+target_link_libraries(blmodal PUBLIC ${DMUMPS_SEQ_LIBRARY})
+
+# The whole kernel, for the renderer, the bindings, the tests and the benchmarks.
+add_library(blcore INTERFACE)
+target_link_libraries(blcore INTERFACE blsim blio blmodal blcontact blmbs blfe blbase)

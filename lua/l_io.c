@@ -1,5 +1,5 @@
 /*
- * l_io.c -- Lua binding of the mesh import/export (core/io.h):
+ * l_io.c -- Lua binding of the mesh import/export (core/io/io.h):
  *   ballast.import(path [, {materials=, sections=, hex=}])   .inp or .msh -> ballast.Model
  *   ballast.write_vtu(model, path [, {fields=, cell_fields=, binary=}])
  *   ballast.write_pvd(path, {{file=, time=}, ...})

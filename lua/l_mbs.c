@@ -1,5 +1,5 @@
 /*
- * l_mbs.c -- Lua binding of the multibody core (core/mbs.h): ballast.system{} returning a
+ * l_mbs.c -- Lua binding of the multibody core (core/mbs/mbs.h): ballast.system{} returning a
  * ballast.System, the parameter/marker helpers shared with l_mbs_build.c (which holds the
  * methods that add rigid and FFR bodies, joints and drivers, force elements and the Table II
  * wheelset), and the methods to step, run (progress bar, Ctrl-C), read the state, energies,

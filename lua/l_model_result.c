@@ -2,7 +2,7 @@
  * l_model_result.c -- the static-solution side of the Model binding (split from
  * l_model.c): Model:solve_static and the ballast.StaticResult class (displacements,
  * reactions, fields, totals), Model:stresses (hex stress recovery) and Model:export
- * (.inp / .vtu through core/io.h).  See docs/api/model.md.
+ * (.inp / .vtu through core/io/io.h).  See docs/api/model.md.
  */
 #include <math.h>
 #include <stdio.h>

@@ -118,35 +118,73 @@ static void mask_segment(mask *mk, double ax, double ay, double bx, double by, d
     }
 }
 
-/* Split a polyline into dashes of length dash (pixels) and rasterize each piece. */
-static void mask_polyline(mask *mk, const double *xy, int n, double r, double dash)
+/* Clip segment a -> b to the rectangle [x0, x1] x [y0, y1] (Liang-Barsky, as plot.c):
+ * the parameter range [*t0, *t1] of the part inside; 0 if none. */
+static int clip_param(double ax, double ay, double bx, double by, double x0, double y0,
+                      double x1, double y1, double *t0, double *t1)
 {
-    double phase = 0; /* distance along the current period */
-    for (int i = 0; i + 1 < n; i++) {
-        double ax = xy[2 * i], ay = xy[2 * i + 1], bx = xy[2 * i + 2], by = xy[2 * i + 3];
-        if (!(isfinite(ax) && isfinite(ay) && isfinite(bx) && isfinite(by))) continue;
-        if (dash <= 0) {
-            mask_segment(mk, ax, ay, bx, by, r);
+    double dx = bx - ax, dy = by - ay;
+    double p[4] = {-dx, dx, -dy, dy}, q[4] = {ax - x0, x1 - ax, ay - y0, y1 - ay};
+    *t0 = 0, *t1 = 1;
+    for (int i = 0; i < 4; i++) {
+        if (p[i] == 0) {
+            if (q[i] < 0) return 0;
             continue;
         }
-        double L = hypot(bx - ax, by - ay), s = 0;
-        while (s < L) {
-            double on = phase < dash, left = on ? dash - phase : 2 * dash - phase;
-            double e = s + left < L ? s + left : L;
-            if (on && L > 0)
-                mask_segment(mk, ax + (bx - ax) * s / L, ay + (by - ay) * s / L,
-                             ax + (bx - ax) * e / L, ay + (by - ay) * e / L, r);
-            phase += e - s;
-            if (phase >= 2 * dash) phase -= 2 * dash;
-            s = e;
+        double t = q[i] / p[i];
+        if (p[i] < 0) *t0 = fmax(*t0, t);
+        else *t1 = fmin(*t1, t);
+        if (*t0 > *t1) return 0;
+    }
+    return 1;
+}
+
+/* Split a polyline into dashes of length dash (pixels, gaps equal) and rasterize the
+ * pieces that fall in the mask.  The dash pattern runs on the arc length s from the first
+ * point: period k is "on" for s in [2k dash, (2k + 1) dash).  Each segment visits only the
+ * periods of its part inside the mask, counted by an integer, so the loop always ends
+ * (an accumulated phase could get stuck when the remaining length of a dash falls below
+ * the spacing of doubles near the arc length: the old hang of dashed plots) and a long
+ * segment off screen costs nothing.  Stops early when the image's context is interrupted. */
+static void mask_polyline(mask *mk, const double *xy, int n, double r, double dash,
+                          const bl_ctx *ctx)
+{
+    double arc = 0; /* arc length at the start of segment i */
+    double bx0 = mk->x0 - r - 1, by0 = mk->y0 - r - 1;
+    double bx1 = mk->x0 + mk->w + r + 1, by1 = mk->y0 + mk->h + r + 1;
+    for (int i = 0; i + 1 < n; i++) {
+        if ((i & 1023) == 1023 && bl_draw_interrupted(ctx)) return;
+        double ax = xy[2 * i], ay = xy[2 * i + 1], bx = xy[2 * i + 2], by = xy[2 * i + 3];
+        if (!(isfinite(ax) && isfinite(ay) && isfinite(bx) && isfinite(by))) continue;
+        double L = hypot(bx - ax, by - ay), t0, t1;
+        if (!isfinite(L)) continue;
+        int in = clip_param(ax, ay, bx, by, bx0, by0, bx1, by1, &t0, &t1);
+        if (in && dash <= 0) {
+            mask_segment(mk, ax + (bx - ax) * t0, ay + (by - ay) * t0, ax + (bx - ax) * t1,
+                         ay + (by - ay) * t1, r);
+        } else if (in && L > 0) {
+            double s0 = arc + t0 * L, s1 = arc + t1 * L, period = 2 * dash;
+            for (double k = floor(s0 / period); k * period < s1; k++) {
+                double on0 = fmax(s0, k * period), on1 = fmin(s1, k * period + dash);
+                if (on1 > on0) {
+                    double u0 = (on0 - arc) / L, u1 = (on1 - arc) / L;
+                    mask_segment(mk, ax + (bx - ax) * u0, ay + (by - ay) * u0,
+                                 ax + (bx - ax) * u1, ay + (by - ay) * u1, r);
+                }
+            }
+        } else if (in) {
+            mask_segment(mk, ax, ay, ax, ay, r);
         }
+        arc += L;
     }
 }
 
 void bl_draw_polyline(bl_image *img, const double *xy, int n, double w, unsigned rgb,
                       double alpha, double dash)
 {
-    if (n < 1 || w <= 0) return;
+    if (n < 1 || !(w > 0) || !isfinite(w)) return;
+    /* a dash shorter than half a pixel cannot be seen: draw solid */
+    if (!(dash >= 0.5) || !isfinite(dash)) dash = 0;
     double r = 0.5 * w, xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     for (int i = 0; i < n; i++) {
         if (!isfinite(xy[2 * i]) || !isfinite(xy[2 * i + 1])) continue;
@@ -155,17 +193,20 @@ void bl_draw_polyline(bl_image *img, const double *xy, int n, double w, unsigned
         ymin = fmin(ymin, xy[2 * i + 1]);
         ymax = fmax(ymax, xy[2 * i + 1]);
     }
+    if (!(xmin <= xmax && ymin <= ymax)) return;
+    /* clamp on both sides before converting to int (coordinates may be far off screen) */
     mask mk;
-    mk.x0 = (int)floor(fmax(0, xmin - r - 2));
-    mk.y0 = (int)floor(fmax(0, ymin - r - 2));
-    int x1 = (int)ceil(fmin(img->w, xmax + r + 2)), y1 = (int)ceil(fmin(img->h, ymax + r + 2));
+    mk.x0 = (int)floor(fmin(fmax(0, xmin - r - 2), img->w));
+    mk.y0 = (int)floor(fmin(fmax(0, ymin - r - 2), img->h));
+    int x1 = (int)ceil(fmax(fmin(img->w, xmax + r + 2), 0));
+    int y1 = (int)ceil(fmax(fmin(img->h, ymax + r + 2), 0));
     if (x1 <= mk.x0 || y1 <= mk.y0) return;
     mk.w = x1 - mk.x0;
     mk.h = y1 - mk.y0;
     mk.m = calloc((size_t)mk.w * (size_t)mk.h, sizeof *mk.m);
     if (!mk.m) return; /* drawing is best effort; out of memory leaves the image as is */
     if (n == 1) mask_segment(&mk, xy[0], xy[1], xy[0], xy[1], r);
-    else mask_polyline(&mk, xy, n, r, dash);
+    else mask_polyline(&mk, xy, n, r, dash, img->ctx);
     for (int y = 0; y < mk.h; y++)
         for (int x = 0; x < mk.w; x++) {
             float c = mk.m[(size_t)y * (size_t)mk.w + (size_t)x];

@@ -1,5 +1,5 @@
 /*
- * scene_model.c -- the adapter from the FE model (core/model.h) to a render scene: the
+ * scene_model.c -- the adapter from the FE model (core/fe/model.h) to a render scene: the
  * model's HEX8 elements become the solid (exterior faces), BEAM2 elements beam lines,
  * SPRING elements spring lines (one-node springs go to ground).  Cell ids are the model's
  * element indices, so an element field has m->nel values; parts are the element parts.

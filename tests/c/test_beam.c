@@ -1,5 +1,5 @@
 /*
- * test_beam.c -- the Timoshenko beam (core/beam.c) against closed forms:
+ * test_beam.c -- the Timoshenko beam (core/fe/beam.c) against closed forms:
  *  - cantilever tip deflection P L^3/(3EI) + P L/(kGA) (exact for one or many elements,
  *    Przemieniecki 1968 §5.6), tip rotation P L^2/(2EI), axial P L/(EA), torsion T L/(GJ);
  *    Euler-Bernoulli (k = 0) P L^3/(3EI); a skewed beam with an orientation vector;

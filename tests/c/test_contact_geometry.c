@@ -1,5 +1,5 @@
 /*
- * test_contact_geometry.c -- rigid wheelset contact geometry (core/contact_geometry.c).
+ * test_contact_geometry.c -- rigid wheelset contact geometry (core/contact/contact_geometry.c).
  *  1. analytic: conical wheels (slope gamma) on circular rail heads (R = 300 mm, the
  *     shipped circ_r300.prr), closed form linearised in y: the rail contact point sits
  *     where the rail slope equals the cone slope in the track frame,

@@ -1,6 +1,6 @@
 /*
- * test_contact_published.c -- FASTSIM (core/fastsim.c) and the Kalker coefficients
- * (core/kalker.c) against PUBLISHED numbers:
+ * test_contact_published.c -- FASTSIM (core/contact/fastsim.c) and the Kalker coefficients
+ * (core/contact/kalker.c) against PUBLISHED numbers:
  *
  *  A. Kalker's own FASTSIM results in nondimensional form (Kalker 1982, "A fast algorithm
  *     for the simplified theory of rolling contact", Vehicle System Dynamics 11, 1-13), as
@@ -250,7 +250,7 @@ static void test_tractcurv(bl_ctx *ctx)
  * ch_i = mu FN/(c^2 G C11), mu FN/(c^2 G C22), mu FN/(c^3 G C23), c = sqrt(ab) -- here
  * w = 0.110.  Rebuilt from ballast's C11, C22, C23 this reproduces the printed values,
  * which checks the a > b half of the table (C22, C23 had no published check here) and the
- * L1-L3 formulas of core/fastsim.c.  No C33: CONTACT has no C33 (linrol returns C11,
+ * L1-L3 formulas of core/contact/fastsim.c.  No C33: CONTACT has no C33 (linrol returns C11,
  * C22, C23 only), and case 1 (exact theory) is 72 % slip (356 of 1276 elements in
  * adhesion), far from the linear regime, so its MZ = -4.821e4 N mm gives no C33. */
 static void test_fastsim_flx(bl_ctx *ctx)

@@ -1,5 +1,5 @@
 /*
- * test_ecfa.c -- 3D contact search on a deforming rail (core/railcurve.c, core/ecfa.c).
+ * test_ecfa.c -- 3D contact search on a deforming rail (core/contact/railcurve.c, core/contact/ecfa.c).
  *  1. analytic: a conical wheel (slope gamma, r0 = 0.46 m) on a straight cylindrical rail
  *     head (R = 0.3 m, circ_r300.prr): the contact lies in the axle plane; the penetration
  *     is delta = R - (gamma (Y0 - Yw) + R + Zc - r0) / sqrt(1 + gamma^2) (distance from the

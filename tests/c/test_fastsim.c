@@ -1,5 +1,5 @@
 /*
- * test_fastsim.c -- creep forces (core/creep.c, core/fastsim.c).
+ * test_fastsim.c -- creep forces (core/contact/creep.c, core/contact/fastsim.c).
  *  1. linear theory = Kalker's formulas with the tabulated coefficients;
  *  2. FASTSIM -> linear theory for small creepages (xi, eta, spin force, Mz of eta): with
  *     the three flexibilities the simplified theory reproduces C11, C22, C23 exactly, so the

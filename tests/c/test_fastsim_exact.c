@@ -1,5 +1,5 @@
 /*
- * test_fastsim_exact.c -- FASTSIM (Kalker's simplified theory, core/fastsim.c) against the
+ * test_fastsim_exact.c -- FASTSIM (Kalker's simplified theory, core/contact/fastsim.c) against the
  * EXACT theory of rolling contact for a creep curve: circular Hertz contact, nu = 0, pure
  * longitudinal creepage, Coulomb friction, steady rolling.
  *

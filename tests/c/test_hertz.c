@@ -1,5 +1,5 @@
 /*
- * test_hertz.c -- Hertz elliptic contact (core/hertz.c) against independent references:
+ * test_hertz.c -- Hertz elliptic contact (core/contact/hertz.c) against independent references:
  *  1. complete elliptic integrals against Abramowitz & Stegun / scipy.special values;
  *  2. sphere on plane, sphere on sphere and equal crossed cylinders against the closed
  *     forms a = (3NR/4E*)^(1/3), delta = a^2/R, p0 = 3N/(2 pi a^2), K_H = 4/3 E* sqrt(R)

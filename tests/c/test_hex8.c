@@ -1,5 +1,5 @@
 /*
- * test_hex8.c -- the 8-node hexahedron (core/hex8.c), every variant:
+ * test_hex8.c -- the 8-node hexahedron (core/fe/hex8.c), every variant:
  *  - patch test on a randomly distorted 3x3x3 mesh assembled densely here: boundary nodes
  *    get a linear displacement field, interior nodes are solved for; the linear field and
  *    the constant stress D eps must be reproduced exactly (C3D8, TBW incompatible modes);

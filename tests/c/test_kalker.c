@@ -1,5 +1,5 @@
 /*
- * test_kalker.c -- Kalker's linear-theory creepage coefficients (core/kalker.c).
+ * test_kalker.c -- Kalker's linear-theory creepage coefficients (core/contact/kalker.c).
  *  1. C11, C22, C23: EVERY entry of the stored table (19 rows x 3 nu) against the copy of
  *     Kalker's Table E3 (Kalker 1990, "Three-dimensional elastic bodies in rolling contact",
  *     Kluwer, App. E) in the open-source CONTACT program: E.A.H. Vollebregt, CONTACT

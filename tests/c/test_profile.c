@@ -1,5 +1,5 @@
 /*
- * test_profile.c -- splines and profiles (core/spline.c, profile*.c).
+ * test_profile.c -- splines and profiles (core/contact/spline.c, profile*.c).
  *  1. spline: interpolation at the knots, accuracy on sin(t) (error bound ~ h^4/384 |f''''|),
  *     the smoothing limit lambda -> infinity = least-squares straight line (Reinsch), and
  *     lambda = 0 = interpolation;

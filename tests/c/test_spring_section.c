@@ -1,5 +1,5 @@
 /*
- * test_spring_section.c -- springs (core/spring.c) and section helpers (core/section.c):
+ * test_spring_section.c -- springs (core/fe/spring.c) and section helpers (core/fe/section.c):
  *  - spring matrices: energy k/2 (n.(u2-u1))^2 for x/y/z and axial, rigid translation
  *    free, node-ground, damping matrix, bad input;
  *  - an Euler-Bernoulli beam on closely spaced discrete springs vs the Winkler closed form

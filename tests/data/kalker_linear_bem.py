@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """
 kalker_linear_bem.py -- independent check of Kalker's creepage coefficients C11, C22, C23,
-C33 (core/kalker.c) by a direct boundary-element solution of Kalker's linear theory of
+C33 (core/contact/kalker.c) by a direct boundary-element solution of Kalker's linear theory of
 rolling contact (full adhesion, steady state, two quasi-identical elastic half-spaces).
 
 Not a ctest (no test_ prefix): it regenerates the reference values used by
@@ -32,7 +32,7 @@ discretisation of ch. 5 as used in CONTACT):
 
 Accuracy: against the CONTACT copy of Kalker's Table E3 the C11, C22, C23 values from M = 36
 agree to within a few per cent (the numbers are quoted in docs/theory/contact.md); the C33
-column of core/kalker.c is checked against this solution in tests/c/test_kalker.c.
+column of core/contact/kalker.c is checked against this solution in tests/c/test_kalker.c.
 """
 import sys
 
