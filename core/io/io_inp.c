@@ -22,7 +22,7 @@
 
 #include "element.h"
 #include "io.h"
-#include "io_inp_priv.h"
+#include "io_inp_internal.h"
 
 /* Element types of the reader (index = K_*). */
 const char *const bl_inp_kind_names[] = {"C3D8", "C3D8I", "B31", "SPRINGA",

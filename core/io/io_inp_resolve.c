@@ -11,7 +11,7 @@
 
 #include "element.h"
 #include "io.h"
-#include "io_inp_priv.h"
+#include "io_inp_internal.h"
 
 /* ---- resolution ----------------------------------------------------------------------- */
 

@@ -32,7 +32,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "mbs.h"
+#include "mbs_internal.h"
 
 void bl_ffr_free(bl_ctx *ctx, bl_ffr **pf)
 {
@@ -253,7 +253,7 @@ static void compute_T(const bl_ffr *f, const double *qf)
     }
 }
 
-int bl_ffr_mass_(const bl_ffr *f, const double *qf, double A[9], double *M, int ld)
+int bl_ffr_mass(const bl_ffr *f, const double *qf, double A[9], double *M, int ld)
 {
     int n = f->n;
     compute_T(f, qf);
@@ -322,7 +322,7 @@ static void geo_force(const bl_ffr *f, const double w[3], const double *qf, doub
                         qf, 1, 1.0, Qf, 1);
 }
 
-void bl_ffr_forces_(const bl_ffr *f, const double A[9], const double *qf, const double *qfd,
+void bl_ffr_forces(const bl_ffr *f, const double A[9], const double *qf, const double *qfd,
                     const double w[3], const double g[3], int geo_on, double *Q)
 {
     int n = f->n;
@@ -378,7 +378,7 @@ void bl_ffr_forces_(const bl_ffr *f, const double A[9], const double *qf, const 
     if (geo_on && f->has_geo) geo_force(f, w, qf, Qf);
 }
 
-void bl_ffr_point_(const bl_ffr *f, int node, const double *qf, const double pt[3],
+void bl_ffr_point(const bl_ffr *f, int node, const double *qf, const double pt[3],
                    double sbar[3], double *phi3)
 {
     int n = f->n;

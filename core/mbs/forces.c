@@ -17,7 +17,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "mbs.h"
+#include "mbs_internal.h"
 
 static int new_force(bl_mbs *s, const char *name, int type, bl_force **out)
 {
@@ -142,7 +142,7 @@ int bl_mbs_add_user_force(bl_mbs *s, const char *name, bl_mbs_user_fn fn, void *
 static void mpoint(bl_mbs *s, const bl_force *f, const bl_marker *m, int is_i, double t,
                    const double *y, double r[3], double rd[3])
 {
-    bl_mbs_point_(s, m, y, r, rd, NULL, NULL);
+    bl_mbs_kin_point(s, m, y, r, rd, NULL, NULL);
     if (is_i && m->body == 0)
         for (int a = 0; a < 3; a++) {
             r[a] += f->vel_i[a] * t;
@@ -163,8 +163,8 @@ static void spring(bl_mbs *s, bl_force *f, double t, const double *y)
     double Ld = e[0] * (rdj[0] - rdi[0]) + e[1] * (rdj[1] - rdi[1]) + e[2] * (rdj[2] - rdi[2]);
     double T = f->k * (L - f->L0) + f->c * Ld;
     double F[3] = { T * e[0], T * e[1], T * e[2] };
-    bl_mbs_apply_point_force_(s, &f->mi, y, F, 1);
-    bl_mbs_apply_point_force_(s, &f->mj, y, F, -1);
+    bl_mbs_kin_apply_force(s, &f->mi, y, F, 1);
+    bl_mbs_kin_apply_force(s, &f->mj, y, F, -1);
 }
 
 /* global axes of a marker: Am = A_body * axes */
@@ -175,7 +175,7 @@ static void marker_frame(bl_mbs *s, const bl_marker *m, const double *y, double 
     /* the body rotation matrix column by column from the body axes */
     for (int c = 0; c < 3; c++) {
         double e[3] = { c == 0, c == 1, c == 2 }, a[3];
-        bl_mbs_vector_(s, m->body, e, y, a, NULL, NULL, NULL);
+        bl_mbs_kin_vector(s, m->body, e, y, a, NULL, NULL, NULL);
         for (int r = 0; r < 3; r++) A[3 * r + c] = a[r];
     }
     for (int r = 0; r < 3; r++)
@@ -230,17 +230,17 @@ static void bushing(bl_mbs *s, bl_force *f, double t, const double *y)
     }
     bl_mat3_vec(Ai, Fl, F);
     bl_mat3_vec(Ai, Ml, M);
-    bl_mbs_apply_point_force_(s, &f->mj, y, F, 1);
-    bl_mbs_apply_point_force_(s, &f->mi, y, F, -1);
+    bl_mbs_kin_apply_force(s, &f->mj, y, F, 1);
+    bl_mbs_kin_apply_force(s, &f->mi, y, F, -1);
     /* the pair (F at rj on j, -F at ri on i) leaves a moment (rj - ri) x F on i */
     double x[3] = { rj[0] - ri[0], rj[1] - ri[1], rj[2] - ri[2] }, Mc[3], Mi[3];
     bl_cross3(x, F, Mc);
-    bl_mbs_apply_torque_(s, f->mj.body, y, M);
+    bl_mbs_kin_apply_torque(s, f->mj.body, y, M);
     for (int a = 0; a < 3; a++) Mi[a] = -M[a] - Mc[a];
-    bl_mbs_apply_torque_(s, f->mi.body, y, Mi);
+    bl_mbs_kin_apply_torque(s, f->mi.body, y, Mi);
 }
 
-int bl_forces_eval_(bl_mbs *s, double t, const double *y)
+int bl_forces_eval(bl_mbs *s, double t, const double *y)
 {
     for (int i = 0; i < s->nf; i++) {
         bl_force *f = &s->forces[i];
@@ -256,8 +256,8 @@ int bl_forces_eval_(bl_mbs *s, double t, const double *y)
         switch (f->type) {
         case BL_FORCE_SPRING: spring(s, f, t, y); break;
         case BL_FORCE_BUSHING: bushing(s, f, t, y); break;
-        case BL_FORCE_POINT: bl_mbs_apply_point_force_(s, &f->mi, y, v, 1); break;
-        case BL_FORCE_TORQUE: bl_mbs_apply_torque_(s, f->mi.body, y, v); break;
+        case BL_FORCE_POINT: bl_mbs_kin_apply_force(s, &f->mi, y, v, 1); break;
+        case BL_FORCE_TORQUE: bl_mbs_kin_apply_torque(s, f->mi.body, y, v); break;
         case BL_FORCE_USER: {
             int st = f->ufn(s, t, y, f->user);
             if (st) return bl_ctx_wrap(s->ctx, "force '%s' at t = %g s: ", f->name, t), st;
@@ -274,7 +274,7 @@ int bl_forces_eval_(bl_mbs *s, double t, const double *y)
     return 0;
 }
 
-double bl_forces_potential_(bl_mbs *s, const double *y)
+double bl_forces_potential(bl_mbs *s, const double *y)
 {
     double V = 0;
     for (int i = 0; i < s->nf; i++) {
@@ -301,17 +301,17 @@ double bl_forces_potential_(bl_mbs *s, const double *y)
 void bl_mbs_marker_eval(const bl_mbs *s, const bl_marker *m, const double *y, double r[3],
                         double rdot[3])
 {
-    bl_mbs_point_(s, m, y, r, rdot, NULL, NULL);
+    bl_mbs_kin_point(s, m, y, r, rdot, NULL, NULL);
 }
 
 void bl_mbs_add_point_load(bl_mbs *s, const bl_marker *m, const double *y, const double F[3])
 {
-    bl_mbs_apply_point_force_(s, m, y, F, 1);
+    bl_mbs_kin_apply_force(s, m, y, F, 1);
 }
 
 void bl_mbs_add_torque_load(bl_mbs *s, int b, const double *y, const double T[3])
 {
-    bl_mbs_apply_torque_(s, b, y, T);
+    bl_mbs_kin_apply_torque(s, b, y, T);
 }
 
 void bl_mbs_add_modal_load(bl_mbs *s, int bi, int k, double f)

@@ -21,7 +21,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "mbs.h"
+#include "ode.h"
 
 #define KMAX 6
 

@@ -23,42 +23,12 @@
 #include <math.h>
 #include <string.h>
 
-#include "mbs.h"
+#include "mbs_internal.h"
 
-int bl_joints_nrows_(int type)
+int bl_joints_nrows(int type)
 {
     static const int nr[BL_JOINT_NTYPES] = { 6, 3, 5, 5, 4, 1, 1 };
     return type >= 0 && type < BL_JOINT_NTYPES ? nr[type] : 0;
-}
-
-void bl_marker_set(bl_marker *m, int body, const double p[3], const double axes[9], int node)
-{
-    memset(m, 0, sizeof *m);
-    m->body = body;
-    if (p) memcpy(m->p, p, sizeof m->p);
-    if (axes) memcpy(m->axes, axes, sizeof m->axes);
-    else m->axes[0] = m->axes[4] = m->axes[8] = 1;
-    m->node = node;
-}
-
-void bl_marker_axes_from_z(const double z[3], double axes[9])
-{
-    double n = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
-    double zz[3] = { z[0] / n, z[1] / n, z[2] / n }, x[3], y[3];
-    /* a helper direction least aligned with z */
-    double h[3] = { 0, 0, 0 };
-    int k = fabs(zz[0]) < fabs(zz[1]) ? (fabs(zz[0]) < fabs(zz[2]) ? 0 : 2)
-                                      : (fabs(zz[1]) < fabs(zz[2]) ? 1 : 2);
-    h[k] = 1;
-    bl_cross3(h, zz, x);
-    double nx = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-    for (int i = 0; i < 3; i++) x[i] /= nx;
-    bl_cross3(zz, x, y);
-    for (int i = 0; i < 3; i++) {
-        axes[3 * i + 0] = x[i];
-        axes[3 * i + 1] = y[i];
-        axes[3 * i + 2] = zz[i];
-    }
 }
 
 static int check_marker(bl_mbs *s, const char *who, const bl_marker *m, const char *which)
@@ -108,7 +78,7 @@ int bl_mbs_add_joint(bl_mbs *s, const char *name, int type, const bl_marker *mi,
     j->type = type;
     j->mi = *mi;
     j->mj = *mj;
-    j->nrow = bl_joints_nrows_(type);
+    j->nrow = bl_joints_nrows(type);
     j->fn = fn;
     j->user = user;
     if (sp) memcpy(j->s, sp, sizeof j->s);
@@ -126,7 +96,7 @@ static void point(bl_mbs *s, const bl_marker *m, const double *y, kin *k, double
 {
     k->body = m->body;
     k->J = buf;
-    bl_mbs_point_(s, m, y, k->a, k->ad, buf, k->av);
+    bl_mbs_kin_point(s, m, y, k->a, k->ad, buf, k->av);
 }
 
 static void axis(bl_mbs *s, const bl_marker *m, int c, const double *y, kin *k, double *buf)
@@ -134,7 +104,7 @@ static void axis(bl_mbs *s, const bl_marker *m, int c, const double *y, kin *k, 
     double ab[3] = { m->axes[c], m->axes[3 + c], m->axes[6 + c] };
     k->body = m->body;
     k->J = buf;
-    bl_mbs_vector_(s, m->body, ab, y, k->a, k->ad, buf, k->av);
+    bl_mbs_kin_vector(s, m->body, ab, y, k->a, k->ad, buf, k->av);
 }
 
 static double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -312,7 +282,7 @@ static int eval_joint(bl_mbs *s, const bl_joint *j, double t, const double *y)
     return 0;
 }
 
-int bl_joints_eval_(bl_mbs *s, double t, const double *y, int want_jac)
+int bl_joints_eval(bl_mbs *s, double t, const double *y, int want_jac)
 {
     (void)want_jac;
     for (int j = 0; j < s->nj; j++) {
@@ -330,7 +300,7 @@ int bl_mbs_joint_lambda(const bl_mbs *s, int j, double *out)
     return s->joints[j].nrow;
 }
 
-const char *bl_joints_row_name_(const bl_mbs *s, int row, int *eq)
+const char *bl_joints_row_name(const bl_mbs *s, int row, int *eq)
 {
     for (int j = 0; j < s->nj; j++)
         if (row >= s->joints[j].row && row < s->joints[j].row + s->joints[j].nrow) {
@@ -342,12 +312,12 @@ const char *bl_joints_row_name_(const bl_mbs *s, int row, int *eq)
 }
 
 /* rank-revealing QR of C^T: report the first dependent constraint row */
-int bl_joints_check_rank_(bl_mbs *s)
+int bl_joints_check_rank(bl_mbs *s)
 {
     int nc = s->nc, nv = s->nv;
     if (nc > nv) {
         int eq;
-        const char *jn = bl_joints_row_name_(s, nv, &eq);
+        const char *jn = bl_joints_row_name(s, nv, &eq);
         return bl_ctx_error(s->ctx, BL_ESINGULAR,
                             "redundant constraints: %d constraint equations for %d velocity "
                             "coordinates (joint '%s' equation %d and later are dependent)", nc, nv,
@@ -370,7 +340,7 @@ int bl_joints_check_rank_(bl_mbs *s)
     int st = 0;
     if (r0 == 0 || rank < nc) {
         int worst = jp[rank < nc ? rank : 0] - 1, eq;
-        const char *jn = bl_joints_row_name_(s, worst, &eq);
+        const char *jn = bl_joints_row_name(s, worst, &eq);
         st = bl_ctx_error(s->ctx, BL_ESINGULAR,
                           "redundant constraints: the constraint Jacobian has rank %d for %d "
                           "equations; joint '%s' equation %d depends on the others (remove the "

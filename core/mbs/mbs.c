@@ -24,7 +24,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "mbs.h"
+#include "mbs_internal.h"
 
 int bl_mbs_new(bl_ctx *ctx, bl_mbs **out)
 {
@@ -222,217 +222,6 @@ int bl_mbs_find_body(const bl_mbs *s, const char *name)
     return -1;
 }
 
-/* ---- kinematics ------------------------------------------------------------------ */
-
-static void body_frame(const bl_mbs *s, int bi, const double *y, double R[3], double A[9],
-                       const double **v)
-{
-    const bl_body *b = &s->bodies[bi];
-    *v = NULL;
-    if (b->type == BL_BODY_GROUND || (b->type == BL_BODY_FFR && b->fixed_frame)) {
-        memcpy(R, b->R0, 3 * sizeof(double));
-        bl_quat_to_mat(b->p0, A);
-        if (b->type == BL_BODY_FFR) *v = y + s->nq + b->iv;
-        return;
-    }
-    const double *q = y + b->iq;
-    memcpy(R, q, 3 * sizeof(double));
-    *v = y + s->nq + b->iv;
-    if (y == s->cache_y) { /* rotations computed once per evaluation by eval_bodies */
-        memcpy(A, b->A, 9 * sizeof(double));
-        return;
-    }
-    double p[4] = { q[3], q[4], q[5], q[6] };
-    bl_quat_normalize(p);
-    bl_quat_to_mat(p, A);
-}
-
-static const double *modal_q(const bl_mbs *s, const bl_body *b, const double *y)
-{
-    (void)s;
-    return y + b->iq + (b->fixed_frame ? 0 : 7);
-}
-
-/* dot product with four partial sums (breaks the add latency chain; 300-mode node rows) */
-static double dot(const double *a, const double *b, int n)
-{
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    int k = 0;
-    for (; k + 3 < n; k += 4) {
-        s0 += a[k] * b[k];
-        s1 += a[k + 1] * b[k + 1];
-        s2 += a[k + 2] * b[k + 2];
-        s3 += a[k + 3] * b[k + 3];
-    }
-    for (; k < n; k++) s0 += a[k] * b[k];
-    return (s0 + s1) + (s2 + s3);
-}
-
-/* point Jacobian over the body's velocity coordinates (3 x nvb, row-major):
- * moving frame [I, -A sb~, A Phi], fixed frame [A Phi] (Shabana eq. 5.15) */
-static void point_jacobian(const double A[9], const double sb[3], const double *ph, int n,
-                           int nvb, int fixed, double *J)
-{
-    int of = fixed ? 0 : 6;
-    if (!fixed) {
-        double sk[9] = { 0, -sb[2], sb[1], sb[2], 0, -sb[0], -sb[1], sb[0], 0 };
-        for (int a = 0; a < 3; a++)
-            for (int c = 0; c < 3; c++) {
-                J[a * nvb + c] = a == c;
-                double s2 = 0;
-                for (int e = 0; e < 3; e++) s2 -= A[3 * a + e] * sk[3 * e + c];
-                J[a * nvb + 3 + c] = s2;
-            }
-    }
-    for (int a = 0; a < 3; a++)
-        for (int k = 0; k < n; k++) {
-            double s2 = 0;
-            if (ph)
-                for (int c = 0; c < 3; c++) s2 += A[3 * a + c] * ph[c * n + k];
-            J[a * nvb + of + k] = s2;
-        }
-}
-
-void bl_mbs_point_(const bl_mbs *s, const bl_marker *m, const double *y, double r[3],
-                   double rd[3], double *J, double av[3])
-{
-    const bl_body *b = &s->bodies[m->body];
-    double R[3], A[9], sb[3], t[3], u[3];
-    const double *v, *ph = NULL;
-    body_frame(s, m->body, y, R, A, &v);
-    int n = b->nmodes, nvb = b->nv;
-    memcpy(sb, m->p, sizeof sb);
-    if (b->type == BL_BODY_FFR && m->node >= 0) {
-        const double *qf = modal_q(s, b, y);
-        ph = b->ffr->nphi + 3 * (size_t)m->node * n;
-        for (int a = 0; a < 3; a++) {
-            sb[a] = b->ffr->nx[3 * m->node + a];
-            sb[a] += dot(ph + a * n, qf, n);
-        }
-    }
-    bl_mat3_vec(A, sb, t);
-    for (int a = 0; a < 3; a++) r[a] = R[a] + t[a];
-    if (rd) rd[0] = rd[1] = rd[2] = 0;
-    if (av) av[0] = av[1] = av[2] = 0;
-    if (b->type == BL_BODY_GROUND) return;
-    /* elastic velocity A Phi qfd */
-    double ue[3] = { 0, 0, 0 };
-    const double *qfd = b->type == BL_BODY_FFR ? v + (b->fixed_frame ? 0 : 6) : NULL;
-    if (ph && (rd || av))
-        for (int a = 0; a < 3; a++) {
-            ue[a] = dot(ph + a * n, qfd, n);
-        }
-    if (b->type == BL_BODY_FFR && b->fixed_frame) {
-        if (rd) bl_mat3_vec(A, ue, rd);
-        if (J) point_jacobian(A, sb, ph, n, nvb, 1, J);
-        return;
-    }
-    const double *w = v + 3;
-    if (rd) {
-        bl_cross3(w, sb, u);
-        for (int a = 0; a < 3; a++) u[a] += ue[a];
-        bl_mat3_vec(A, u, t);
-        for (int a = 0; a < 3; a++) rd[a] = v[a] + t[a];
-    }
-    if (av) {
-        double w1[3], w2[3], w3[3];
-        bl_cross3(w, sb, w1);
-        bl_cross3(w, w1, w2);
-        bl_cross3(w, ue, w3);
-        for (int a = 0; a < 3; a++) w2[a] += 2 * w3[a];
-        bl_mat3_vec(A, w2, av);
-    }
-    if (J) point_jacobian(A, sb, ph, n, nvb, 0, J);
-}
-
-void bl_mbs_vector_(const bl_mbs *s, int bi, const double ab[3], const double *y, double a[3],
-                    double ad[3], double *J, double av[3])
-{
-    const bl_body *b = &s->bodies[bi];
-    double R[3], A[9];
-    const double *v;
-    body_frame(s, bi, y, R, A, &v);
-    bl_mat3_vec(A, ab, a);
-    if (ad) ad[0] = ad[1] = ad[2] = 0;
-    if (av) av[0] = av[1] = av[2] = 0;
-    int nvb = b->nv;
-    if (J)
-        for (int i = 0; i < 3 * nvb; i++) J[i] = 0;
-    if (b->type == BL_BODY_GROUND || (b->type == BL_BODY_FFR && b->fixed_frame)) return;
-    const double *w = v + 3;
-    double t[3], t2[3];
-    bl_cross3(w, ab, t);
-    if (ad) bl_mat3_vec(A, t, ad);
-    if (av) {
-        bl_cross3(w, t, t2);
-        bl_mat3_vec(A, t2, av);
-    }
-    if (J) {
-        double sk[9] = { 0, -ab[2], ab[1], ab[2], 0, -ab[0], -ab[1], ab[0], 0 };
-        for (int r = 0; r < 3; r++)
-            for (int c = 0; c < 3; c++) {
-                double s2 = 0;
-                for (int e = 0; e < 3; e++) s2 -= A[3 * r + e] * sk[3 * e + c];
-                J[r * nvb + 3 + c] = s2;
-            }
-    }
-}
-
-/* ---- generalized forces applied by force elements --------------------------------- */
-
-void bl_mbs_apply_point_force_(bl_mbs *s, const bl_marker *m, const double *y,
-                               const double F[3], double sign)
-{
-    bl_body *b = &s->bodies[m->body];
-    if (b->type == BL_BODY_GROUND) return;
-    double R[3], A[9], Fb[3], sb[3], t[3];
-    const double *v;
-    body_frame(s, m->body, y, R, A, &v);
-    double *Q = s->Q + b->iv;
-    int n = b->nmodes;
-    const double *ph = NULL;
-    memcpy(sb, m->p, sizeof sb);
-    int fixed = b->type == BL_BODY_FFR && b->fixed_frame;
-    if (b->type == BL_BODY_FFR && m->node >= 0) {
-        ph = b->ffr->nphi + 3 * (size_t)m->node * n;
-        if (!fixed) { /* the moment arm is needed only for a moving frame */
-            const double *qf = modal_q(s, b, y);
-            for (int a = 0; a < 3; a++) {
-                sb[a] = b->ffr->nx[3 * m->node + a];
-                sb[a] += dot(ph + a * n, qf, n);
-            }
-        }
-    }
-    double Fs[3] = { sign * F[0], sign * F[1], sign * F[2] };
-    bl_mat3t_vec(A, Fs, Fb);
-    int of = 0;
-    if (!fixed) {
-        /* Q_R = F, Q_w = sb x (A^T F)  (virtual work of F on L v) */
-        for (int a = 0; a < 3; a++) Q[a] += Fs[a];
-        bl_cross3(sb, Fb, t);
-        for (int a = 0; a < 3; a++) Q[3 + a] += t[a];
-        of = 6;
-    }
-    if (ph) {
-        const double *p0 = ph, *p1 = ph + n, *p2 = ph + 2 * n;
-        double f0 = Fb[0], f1 = Fb[1], f2 = Fb[2];
-        double *Qf = Q + of;
-        for (int k = 0; k < n; k++) Qf[k] += p0[k] * f0 + p1[k] * f1 + p2[k] * f2;
-    }
-}
-
-void bl_mbs_apply_torque_(bl_mbs *s, int bi, const double *y, const double T[3])
-{
-    bl_body *b = &s->bodies[bi];
-    if (b->type == BL_BODY_GROUND || (b->type == BL_BODY_FFR && b->fixed_frame)) return;
-    double R[3], A[9], Tb[3];
-    const double *v;
-    body_frame(s, bi, y, R, A, &v);
-    bl_mat3t_vec(A, T, Tb);
-    for (int a = 0; a < 3; a++) s->Q[b->iv + 3 + a] += Tb[a];
-}
-
-/* ---- equations of motion ----------------------------------------------------------- */
 
 static int eval_bodies(bl_mbs *s, double t, const double *y)
 {
@@ -442,7 +231,7 @@ static int eval_bodies(bl_mbs *s, double t, const double *y)
         bl_body *b = &s->bodies[i];
         double R[3];
         const double *v;
-        body_frame(s, i, y, R, b->A, &v);
+        bl_mbs_kin_frame(s, i, y, R, b->A, &v);
         double *Q = s->Q + b->iv;
         if (b->type == BL_BODY_RIGID) {
             double h[3], c[3];
@@ -452,13 +241,13 @@ static int eval_bodies(bl_mbs *s, double t, const double *y)
             for (int a = 0; a < 3; a++) Q[3 + a] = -c[a];
         } else if (b->fixed_frame) {
             const bl_ffr *f = b->ffr;
-            const double *q = modal_q(s, b, y);
+            const double *q = bl_mbs_kin_modal(s, b, y);
             for (int k = 0; k < f->n; k++) Q[k] = -f->omega2[k] * q[k] - f->cdamp[k] * v[k];
         } else {
             int ld = 6 + b->nmodes;
-            const double *qf = modal_q(s, b, y);
-            bl_ffr_mass_(b->ffr, qf, b->A, b->Mb, ld);
-            bl_ffr_forces_(b->ffr, b->A, qf, v + 6, v + 3, s->g, b->geo_on, Q);
+            const double *qf = bl_mbs_kin_modal(s, b, y);
+            bl_ffr_mass(b->ffr, qf, b->A, b->Mb, ld);
+            bl_ffr_forces(b->ffr, b->A, qf, v + 6, v + 3, s->g, b->geo_on, Q);
             if (LAPACKE_dpotrf(LAPACK_ROW_MAJOR, 'U', ld, b->Mb, ld) != 0)
                 return bl_ctx_error(s->ctx, BL_ESINGULAR,
                                     "FFR body '%s': mass matrix is not positive definite at t = "
@@ -466,7 +255,7 @@ static int eval_bodies(bl_mbs *s, double t, const double *y)
         }
     }
     s->cache_y = y;
-    int st = bl_forces_eval_(s, t, y);
+    int st = bl_forces_eval(s, t, y);
     s->cache_y = NULL;
     return st;
 }
@@ -528,7 +317,7 @@ int bl_mbs_rhs(double t, const double *y, double *yd, void *user)
     apply_minv(s, s->Q, a);
     if (s->nc) {
         s->cache_y = y; /* the rotations of eval_bodies are valid for this y */
-        st = bl_joints_eval_(s, t, y, 1);
+        st = bl_joints_eval(s, t, y, 1);
         s->cache_y = NULL;
         if (st) return st;
         if ((st = build_w(s, t))) return st;
@@ -589,7 +378,7 @@ static int project_positions(bl_mbs *s, double t, double *y, int maxit, double *
     int nc = s->nc, nv = s->nv, st;
     *res = 0;
     for (int it = 0; it <= maxit; it++) {
-        if ((st = bl_joints_eval_(s, t, y, 1))) return st;
+        if ((st = bl_joints_eval(s, t, y, 1))) return st;
         *res = max_abs(s->phi, nc, row);
         if (it == 0 && *res > s->max_violation_raw) s->max_violation_raw = *res;
         if (*res <= s->proj_tol || it == maxit || !isfinite(*res)) break;
@@ -607,7 +396,7 @@ static int project_positions(bl_mbs *s, double t, double *y, int maxit, double *
 static int project_velocities(bl_mbs *s, double t, double *y)
 {
     int nc = s->nc, nv = s->nv, st, row;
-    if ((st = bl_joints_eval_(s, t, y, 1))) return st;
+    if ((st = bl_joints_eval(s, t, y, 1))) return st;
     if ((st = build_w(s, t))) return st;
     double *v = y + s->nq, *lam = s->tmp2;
     cblas_dgemv(CblasRowMajor, CblasNoTrans, nc, nv, 1.0, s->Cq, nv, v, 1, 0.0, lam, 1);
@@ -637,7 +426,7 @@ static int check_magnitudes(bl_mbs *s, double t, const double *y)
         /* small-deformation FFR: an elastic displacement beyond 10x the body size (at least
          * 10 m) means the solution has diverged (e.g. a linear spinning beam without
          * stiffening) */
-        const double *q = modal_q(s, b, y);
+        const double *q = bl_mbs_kin_modal(s, b, y);
         double u = 0;
         for (int k = 0; k < b->nmodes; k++) u += fabs(q[k]) * b->ffr->amp[k];
         if (u > 10 * fmax(b->ffr->size, 1.0))
@@ -725,13 +514,13 @@ int bl_mbs_init(bl_mbs *s)
     s->t = 0;
     if ((st = eval_bodies(s, 0, s->y))) return st;
     if (s->nc) {
-        if ((st = bl_joints_eval_(s, 0, s->y, 1))) return st;
-        if ((st = bl_joints_check_rank_(s))) return st;
+        if ((st = bl_joints_eval(s, 0, s->y, 1))) return st;
+        if ((st = bl_joints_check_rank(s))) return st;
         double res;
         int row, eq;
         if ((st = project_positions(s, 0, s->y, 30, &res, &row))) return st;
         if (!(res <= 1e3 * s->proj_tol)) {
-            const char *jn = bl_joints_row_name_(s, row, &eq);
+            const char *jn = bl_joints_row_name(s, row, &eq);
             return bl_ctx_error(s->ctx, BL_EINVAL,
                                 "inconsistent constraints: the initial positions cannot be "
                                 "assembled; after 30 Newton iterations joint '%s' equation %d is "
@@ -822,48 +611,6 @@ void bl_mbs_state_changed(bl_mbs *s)
     bl_ode_restart(s->ode);
 }
 
-void bl_mbs_body_eval(const bl_mbs *s, int bi, const double *y, double R[3], double A[9],
-                      double Rdot[3], double w[3], const double **q, const double **qdot)
-{
-    const bl_body *b = &s->bodies[bi];
-    double Rl[3], Al[9];
-    const double *v;
-    body_frame(s, bi, y, Rl, Al, &v);
-    if (R) memcpy(R, Rl, sizeof Rl);
-    if (A) memcpy(A, Al, sizeof Al);
-    int moving = b->type == BL_BODY_RIGID || (b->type == BL_BODY_FFR && !b->fixed_frame);
-    if (Rdot) {
-        Rdot[0] = Rdot[1] = Rdot[2] = 0;
-        if (moving) memcpy(Rdot, v, 3 * sizeof(double));
-    }
-    if (w) {
-        w[0] = w[1] = w[2] = 0;
-        if (moving) bl_mat3_vec(Al, v + 3, w);
-    }
-    if (q) *q = b->type == BL_BODY_FFR ? modal_q(s, b, y) : NULL;
-    if (qdot) *qdot = b->type == BL_BODY_FFR ? v + (b->fixed_frame ? 0 : 6) : NULL;
-}
-
-/* ---- state access ------------------------------------------------------------------- */
-
-int bl_mbs_body_state(const bl_mbs *s, int bi, double R[3], double A[9], double Rdot[3],
-                      double w[3])
-{
-    if (bi < 0 || bi >= s->nb)
-        return bl_ctx_error(s->ctx, BL_EINVAL, "no body %d (system has %d)", bi, s->nb);
-    if (!s->ready && bi > 0) return bl_ctx_error(s->ctx, BL_ESTATE, "system not initialized");
-    bl_mbs_body_eval(s, bi, s->y, R, A, Rdot, w, NULL, NULL);
-    return 0;
-}
-
-int bl_mbs_marker_state(bl_mbs *s, const bl_marker *m, double r[3], double rdot[3])
-{
-    if (m->body < 0 || m->body >= s->nb)
-        return bl_ctx_error(s->ctx, BL_EINVAL, "marker on unknown body %d", m->body);
-    if (!s->ready && m->body > 0) return bl_ctx_error(s->ctx, BL_ESTATE, "system not initialized");
-    bl_mbs_point_(s, m, s->y, r, rdot, NULL, NULL);
-    return 0;
-}
 
 double *bl_mbs_modal_q(bl_mbs *s, int bi, double **qdot)
 {
@@ -886,7 +633,7 @@ void bl_mbs_energy(bl_mbs *s, double *kin, double *pot)
         bl_body *b = &s->bodies[i];
         double R[3], A[9], h[3];
         const double *v;
-        body_frame(s, i, y, R, A, &v);
+        bl_mbs_kin_frame(s, i, y, R, A, &v);
         if (b->type == BL_BODY_RIGID) {
             bl_mat3_vec(b->J, v + 3, h);
             T += 0.5 * b->mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) +
@@ -895,7 +642,7 @@ void bl_mbs_energy(bl_mbs *s, double *kin, double *pot)
             continue;
         }
         const bl_ffr *f = b->ffr;
-        const double *q = modal_q(s, b, y);
+        const double *q = bl_mbs_kin_modal(s, b, y);
         int n = f->n;
         for (int k = 0; k < n; k++) V += 0.5 * f->omega2[k] * q[k] * q[k];
         if (b->fixed_frame) {
@@ -905,7 +652,7 @@ void bl_mbs_energy(bl_mbs *s, double *kin, double *pot)
         int ld = 6 + n;
         double *M = bl_malloc(s->ctx, (size_t)ld * ld * sizeof(double));
         if (!M) continue;
-        bl_ffr_mass_(f, q, A, M, ld);
+        bl_ffr_mass(f, q, A, M, ld);
         for (int r = 0; r < ld; r++)
             for (int c = 0; c < ld; c++) T += 0.5 * v[r] * M[r * ld + c] * v[c];
         bl_free(s->ctx, M);
@@ -918,7 +665,7 @@ void bl_mbs_energy(bl_mbs *s, double *kin, double *pot)
         bl_mat3_vec(A, st, gs);
         for (int a = 0; a < 3; a++) V -= s->g[a] * (f->m * R[a] + gs[a]);
     }
-    V += bl_forces_potential_(s, y);
+    V += bl_forces_potential(s, y);
     *kin = T;
     *pot = V;
 }
@@ -932,7 +679,7 @@ void bl_mbs_momentum(bl_mbs *s, double P[3], double H[3])
         if (b->type == BL_BODY_GROUND || (b->type == BL_BODY_FFR && b->fixed_frame)) continue;
         double R[3], A[9], h[3] = { 0, 0, 0 }, hg[3], c[3], p[3] = { 0, 0, 0 };
         const double *v;
-        body_frame(s, i, s->y, R, A, &v);
+        bl_mbs_kin_frame(s, i, s->y, R, A, &v);
         if (b->type == BL_BODY_RIGID) {
             bl_mat3_vec(b->J, v + 3, h);
             for (int a = 0; a < 3; a++) p[a] = b->mass * v[a];
@@ -942,7 +689,7 @@ void bl_mbs_momentum(bl_mbs *s, double P[3], double H[3])
             int ld = 6 + b->nmodes;
             double *M = bl_malloc(s->ctx, (size_t)ld * ld * sizeof(double));
             if (!M) continue;
-            bl_ffr_mass_(b->ffr, modal_q(s, b, s->y), A, M, ld);
+            bl_ffr_mass(b->ffr, bl_mbs_kin_modal(s, b, s->y), A, M, ld);
             for (int r = 0; r < 6; r++) {
                 double acc = 0;
                 for (int k = 0; k < ld; k++) acc += M[r * ld + k] * v[k];
@@ -960,7 +707,7 @@ void bl_mbs_momentum(bl_mbs *s, double P[3], double H[3])
 double bl_mbs_violation(bl_mbs *s)
 {
     if (!s->ready || !s->nc) return 0;
-    if (bl_joints_eval_(s, s->t, s->y, 0)) return INFINITY;
+    if (bl_joints_eval(s, s->t, s->y, 0)) return INFINITY;
     int w;
     return max_abs(s->phi, s->nc, &w);
 }

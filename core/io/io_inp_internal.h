@@ -1,5 +1,5 @@
 /*
- * io_inp_priv.h -- private to the .inp reader (io_inp.c parses, io_inp_resolve.c turns the
+ * io_inp_internal.h -- private to the .inp reader (io_inp.c parses, io_inp_resolve.c turns the
  * parsed description into model data).  Not a public header.
  */
 #ifndef BL_IO_INP_PRIV_H
