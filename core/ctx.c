@@ -4,6 +4,7 @@
  * Counted allocations carry a 16-byte header holding their size, so bl_free and
  * bl_realloc can keep alloc_current exact without a global table.
  */
+#include <limits.h>
 #include "ctx.h"
 
 #include <stdarg.h>
@@ -192,6 +193,24 @@ void *bl_realloc(bl_ctx *ctx, void *ptr, size_t size)
     memcpy(p, &size, sizeof size);
     account(ctx, size, old); /* counted as one more allocation event */
     return p + BL_HDR;
+}
+
+int bl_grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz, const char *what)
+{
+    if (need <= *cap) return BL_OK;
+    if (need < 0 || sz == 0 || (size_t)need > (size_t)-1 / sz)
+        return bl_ctx_error(ctx, BL_ENOMEM, "%s: %d entries are too many", what ? what : "array",
+                            need);
+    size_t nc = *cap > 0 ? (size_t)*cap : 16;
+    while (nc < (size_t)need) nc *= 2;
+    if (nc > INT_MAX) nc = INT_MAX;
+    if (nc > (size_t)-1 / sz) nc = (size_t)need;
+    void *p = bl_realloc(ctx, *arr, nc * sz);
+    if (!p) return BL_ENOMEM;
+    memset((char *)p + (size_t)*cap * sz, 0, (nc - (size_t)*cap) * sz);
+    *arr = p;
+    *cap = (int)nc;
+    return BL_OK;
 }
 
 void bl_free(bl_ctx *ctx, void *ptr)

@@ -31,15 +31,12 @@ typedef struct pts {
 
 static int push(pts *p, double y, double z)
 {
-    if (p->n == p->cap) {
-        int cap = p->cap ? 2 * p->cap : 512;
-        double *a = bl_realloc(p->ctx, p->y, (size_t)cap * sizeof(double));
-        if (!a) return BL_ENOMEM;
-        p->y = a;
-        double *b = bl_realloc(p->ctx, p->z, (size_t)cap * sizeof(double));
-        if (!b) return BL_ENOMEM;
-        p->z = b;
-        p->cap = cap;
+    if (p->n == p->cap) { /* two parallel arrays of one capacity */
+        int cy = p->cap, cz = p->cap, st;
+        if ((st = bl_grow(p->ctx, (void **)&p->y, &cy, p->n + 1, sizeof(double), "points")) ||
+            (st = bl_grow(p->ctx, (void **)&p->z, &cz, p->n + 1, sizeof(double), "points")))
+            return st;
+        p->cap = cy;
     }
     p->y[p->n] = y;
     p->z[p->n] = z;

@@ -25,18 +25,13 @@ typedef struct reader {
 
 static int add_point(reader *r, double y, double z, double w)
 {
-    if (r->n == r->cap) {
-        int cap = r->cap ? 2 * r->cap : 256;
-        double *ny = bl_realloc(r->ctx, r->y, (size_t)cap * sizeof(double));
-        if (!ny) return BL_ENOMEM;
-        r->y = ny;
-        double *nz = bl_realloc(r->ctx, r->z, (size_t)cap * sizeof(double));
-        if (!nz) return BL_ENOMEM;
-        r->z = nz;
-        double *nw = bl_realloc(r->ctx, r->w, (size_t)cap * sizeof(double));
-        if (!nw) return BL_ENOMEM;
-        r->w = nw;
-        r->cap = cap;
+    if (r->n == r->cap) { /* three parallel arrays of one capacity */
+        int cy = r->cap, cz = r->cap, cw = r->cap, st;
+        if ((st = bl_grow(r->ctx, (void **)&r->y, &cy, r->n + 1, sizeof(double), "points")) ||
+            (st = bl_grow(r->ctx, (void **)&r->z, &cz, r->n + 1, sizeof(double), "points")) ||
+            (st = bl_grow(r->ctx, (void **)&r->w, &cw, r->n + 1, sizeof(double), "points")))
+            return st;
+        r->cap = cy;
     }
     r->y[r->n] = y;
     r->z[r->n] = z;

@@ -16,22 +16,6 @@
 #include "mesher.h"
 #include "model.h"
 
-/* Grow *arr (element size sz) to hold at least need entries; capacity doubles. */
-static int grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz)
-{
-    if (need <= *cap) return BL_OK;
-    int nc = *cap ? *cap : 16;
-    while (nc < need) {
-        if (nc > (1 << 29)) return bl_ctx_error(ctx, BL_ENOMEM, "model too large (%d)", need);
-        nc *= 2;
-    }
-    void *p = bl_realloc(ctx, *arr, (size_t)nc * sz);
-    if (!p) return BL_ENOMEM;
-    *arr = p;
-    *cap = nc;
-    return BL_OK;
-}
-
 bl_model *bl_model_new(bl_ctx *ctx)
 {
     bl_model *m = bl_calloc(ctx, 1, sizeof *m);
@@ -78,15 +62,17 @@ int bl_model_add_node(bl_model *m, const double x[3], int id)
     int n = m->nnodes, cap = m->cap_nodes, st;
     if (n + 1 > cap) {
         int nc = cap;
-        if ((st = grow(c, (void **)&m->x, &nc, n + 1, 3 * sizeof(double)))) return st;
+        if ((st = bl_grow(c, (void **)&m->x, &nc, n + 1, 3 * sizeof(double), "nodes"))) return st;
         nc = cap;
-        if ((st = grow(c, (void **)&m->node_id, &nc, n + 1, sizeof(int)))) return st;
+        if ((st = bl_grow(c, (void **)&m->node_id, &nc, n + 1, sizeof(int), "nodes"))) return st;
         nc = cap;
-        if ((st = grow(c, (void **)&m->fixed, &nc, n + 1, 1))) return st;
+        if ((st = bl_grow(c, (void **)&m->fixed, &nc, n + 1, 1, "nodes"))) return st;
         nc = cap;
-        if ((st = grow(c, (void **)&m->fixval, &nc, n + 1, 6 * sizeof(double)))) return st;
+        if ((st = bl_grow(c, (void **)&m->fixval, &nc, n + 1, 6 * sizeof(double),
+                          "nodes"))) return st;
         nc = cap;
-        if ((st = grow(c, (void **)&m->load, &nc, n + 1, 6 * sizeof(double)))) return st;
+        if ((st = bl_grow(c, (void **)&m->load, &nc, n + 1, 6 * sizeof(double),
+                          "nodes"))) return st;
         m->cap_nodes = nc;
     }
     if (id <= 0) id = n ? m->node_id[n - 1] + 1 : 1;
@@ -134,7 +120,8 @@ int bl_model_add_material(bl_model *m, const bl_material *mat)
     if ((st = check_pos(c, "material", t.name, "beta", t.beta, 1))) return st;
     if (bl_model_find_material(m, t.name) >= 0)
         return bl_ctx_error(c, BL_EINVAL, "material '%s' already exists", t.name);
-    if ((st = grow(c, (void **)&m->mat, &m->cap_mat, m->nmat + 1, sizeof t))) return st;
+    if ((st = bl_grow(c, (void **)&m->mat, &m->cap_mat, m->nmat + 1, sizeof t,
+                      "materials"))) return st;
     m->mat[m->nmat] = t;
     touch(m);
     return m->nmat++;
@@ -157,7 +144,8 @@ int bl_model_add_section(bl_model *m, const bl_section *sec)
             return bl_ctx_error(c, BL_EINVAL, "section '%s': orient is not finite", t.name);
     if (bl_model_find_section(m, t.name) >= 0)
         return bl_ctx_error(c, BL_EINVAL, "section '%s' already exists", t.name);
-    if ((st = grow(c, (void **)&m->sec, &m->cap_sec, m->nsec + 1, sizeof t))) return st;
+    if ((st = bl_grow(c, (void **)&m->sec, &m->cap_sec, m->nsec + 1, sizeof t,
+                      "sections"))) return st;
     m->sec[m->nsec] = t;
     touch(m);
     return m->nsec++;
@@ -176,7 +164,8 @@ int bl_model_add_part(bl_model *m, const char *name, int hex_variant)
     if (bl_model_find_part(m, p.name) >= 0)
         return bl_ctx_error(c, BL_EINVAL, "part '%s' already exists", p.name);
     int st;
-    if ((st = grow(c, (void **)&m->part, &m->cap_part, m->npart + 1, sizeof p))) return st;
+    if ((st = bl_grow(c, (void **)&m->part, &m->cap_part, m->npart + 1, sizeof p,
+                      "parts"))) return st;
     m->part[m->npart] = p;
     touch(m);
     return m->npart++;
@@ -287,7 +276,8 @@ int bl_model_add_element(bl_model *m, const bl_element *e)
     if ((st = check_nodes(m, e, id))) return st;
     if ((st = check_refs(m, e, id))) return st;
     if ((st = check_geometry(m, e, id))) return st;
-    if ((st = grow(m->ctx, (void **)&m->el, &m->cap_el, m->nel + 1, sizeof *e))) return st;
+    if ((st = bl_grow(m->ctx, (void **)&m->el, &m->cap_el, m->nel + 1, sizeof *e,
+                      "elements"))) return st;
     bl_element *d = &m->el[m->nel];
     *d = *e;
     d->id = id;
@@ -354,7 +344,7 @@ int bl_model_set_put(bl_model *m, const char *name, int is_element, const int *i
         if (u == 0 || cp[u - 1] != cp[i]) cp[u++] = cp[i];
     int k = bl_model_find_set(m, name, is_element);
     if (k < 0) {
-        int st = grow(c, (void **)&m->set, &m->cap_set, m->nset + 1, sizeof(bl_set));
+        int st = bl_grow(c, (void **)&m->set, &m->cap_set, m->nset + 1, sizeof(bl_set), "sets");
         if (st) {
             bl_free(c, cp);
             return st;

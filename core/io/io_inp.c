@@ -31,18 +31,6 @@ const int bl_inp_kind_nodes[] = {8, 8, 2, 2, 1, 2, 2, 1};
 
 /* ---- small utilities ------------------------------------------------------------------ */
 
-int bl_inp_grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz)
-{
-    if (need <= *cap) return BL_OK;
-    int nc = *cap ? *cap : 16;
-    while (nc < need) nc *= 2;
-    void *p = bl_realloc(ctx, *arr, (size_t)nc * sz);
-    if (!p) return BL_ENOMEM;
-    *arr = p;
-    *cap = nc;
-    return BL_OK;
-}
-
 static unsigned hash_int(int k)
 {
     unsigned x = (unsigned)k;
@@ -164,7 +152,7 @@ static int push_file(inp *p, const char *path)
 {
     if (p->depth >= INP_MAX_DEPTH)
         return perr(p, BL_EPARSE, "*INCLUDE nested deeper than %d files", INP_MAX_DEPTH);
-    int st = bl_inp_grow(p->ctx, (void **)&p->files, &p->cap_files, p->nfiles + 1,
+    int st = bl_grow(p->ctx, (void **)&p->files, &p->cap_files, p->nfiles + 1,
                          sizeof(char *));
     if (st) return st;
     size_t len = strlen(path);
@@ -433,7 +421,7 @@ static int get_pset(inp *p, const char *name, int is_el, int *idx)
 {
     int i = bl_inp_find_pset(p, name, is_el);
     if (i < 0) {
-        int st = bl_inp_grow(p->ctx, (void **)&p->set, &p->cap_set, p->nset + 1, sizeof(pset));
+        int st = bl_grow(p->ctx, (void **)&p->set, &p->cap_set, p->nset + 1, sizeof(pset), "sets");
         if (st) return st;
         i = p->nset++;
         memset(&p->set[i], 0, sizeof(pset));
@@ -449,7 +437,7 @@ static int get_pset(inp *p, const char *name, int is_el, int *idx)
 static int pset_add(inp *p, int si, int id)
 {
     pset *s = &p->set[si];
-    int st = bl_inp_grow(p->ctx, (void **)&s->ids, &s->cap, s->n + 1, sizeof(int));
+    int st = bl_grow(p->ctx, (void **)&s->ids, &s->cap, s->n + 1, sizeof(int), "set members");
     if (st) return st;
     s->ids[s->n++] = id;
     return BL_OK;
@@ -555,8 +543,8 @@ static int kw_element(inp *p, const kwline *k)
     if ((es = kw_param(k, "ELSET")) && *es) {
         part = bl_inp_find_part(p, es);
         if (part < 0) {
-            if ((st = bl_inp_grow(p->ctx, (void **)&p->parts, &p->cap_parts, p->nparts + 1,
-                                  BL_NAME_MAX)))
+            if ((st = bl_grow(p->ctx, (void **)&p->parts, &p->cap_parts, p->nparts + 1,
+                                  BL_NAME_MAX, "parts")))
                 return st;
             part = p->nparts++;
             snprintf(p->parts[part], BL_NAME_MAX, "%s", es);
@@ -590,7 +578,8 @@ static int kw_element(inp *p, const kwline *k)
                                 line, bl_inp_kind_names[kind], nn, nv);
         if (bl_inp_imap_get(&p->elems, vals[0]) >= 0)
             return perr(p, BL_EPARSE, "*ELEMENT: element %d is defined twice", vals[0]);
-        if ((st = bl_inp_grow(p->ctx, (void **)&p->el, &p->cap_el, p->nel + 1, sizeof(pel))))
+        if ((st = bl_grow(p->ctx, (void **)&p->el, &p->cap_el, p->nel + 1, sizeof(pel),
+                          "elements")))
             return st;
         pel *e = &p->el[p->nel];
         memset(e, 0, sizeof *e);
@@ -618,7 +607,8 @@ static int kw_material(inp *p, const kwline *k)
     for (int i = 0; i < p->nmat; i++)
         if (!strcasecmp(p->mat[i].name, name))
             return perr(p, BL_EPARSE, "*MATERIAL: material %s is defined twice", name);
-    if ((st = bl_inp_grow(p->ctx, (void **)&p->mat, &p->cap_mat, p->nmat + 1, sizeof(pmat))))
+    if ((st = bl_grow(p->ctx, (void **)&p->mat, &p->cap_mat, p->nmat + 1, sizeof(pmat),
+                      "materials")))
         return st;
     pmat *m = &p->mat[p->nmat];
     memset(m, 0, sizeof *m);
@@ -692,7 +682,8 @@ static int new_sec(inp *p, int kind, const kwline *k, psec **out)
     const char *es;
     int st = kw_required(p, k, "ELSET", &es);
     if (st) return st;
-    if ((st = bl_inp_grow(p->ctx, (void **)&p->sec, &p->cap_sec, p->nsec + 1, sizeof(psec))))
+    if ((st = bl_grow(p->ctx, (void **)&p->sec, &p->cap_sec, p->nsec + 1, sizeof(psec),
+                      "sections")))
         return st;
     psec *s = &p->sec[p->nsec++];
     memset(s, 0, sizeof *s);
@@ -836,7 +827,8 @@ static int kw_boundary(inp *p, const kwline *k, int cload)
     while ((s = data_line(p))) {
         int nt = split(p, s, tok);
         if (nt < 0) return BL_EPARSE;
-        if ((st = bl_inp_grow(p->ctx, (void **)&p->bc, &p->cap_bc, p->nbc + 1, sizeof(pbc)))) return st;
+        if ((st = bl_grow(p->ctx, (void **)&p->bc, &p->cap_bc, p->nbc + 1, sizeof(pbc),
+                          "boundary conditions"))) return st;
         pbc *b = &p->bc[p->nbc];
         memset(b, 0, sizeof *b);
         b->kind = cload;

@@ -97,7 +97,6 @@ struct bl_inp {
 typedef struct bl_inp inp;
 
 /* Shared helpers (io_inp.c). */
-int bl_inp_grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz);
 int bl_inp_imap_get(const imap *h, int k);
 int bl_inp_perr_at(inp *p, int file, int line, int status, const char *msg);
 int bl_inp_to_int(const char *t, int *v);

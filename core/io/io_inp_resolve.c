@@ -229,7 +229,8 @@ static int element_part(inp *p, pel *e, int *part)
     if (si >= 0) name = p->set[si].name;  /* the spelling of the *ELSET */
     i = bl_inp_find_part(p, name);
     if (i < 0) {
-        if ((st = bl_inp_grow(p->ctx, (void **)&p->parts, &p->cap_parts, p->nparts + 1, BL_NAME_MAX)))
+        if ((st = bl_grow(p->ctx, (void **)&p->parts, &p->cap_parts, p->nparts + 1, BL_NAME_MAX,
+                          "parts")))
             return st;
         i = p->nparts++;
         snprintf(p->parts[i], BL_NAME_MAX, "%s", name);

@@ -160,15 +160,9 @@ static int make_groups(wr *w)
         for (int j = 0; gi < 0 && j < w->ng; j++)
             if (same_key(&w->g[j], &k)) gi = j;
         if (gi < 0) {
-            void *pg = w->g;
-            int cap = w->cap;
-            if (w->ng + 1 > cap) {
-                cap = cap ? 2 * cap : 16;
-                pg = bl_realloc(w->ctx, w->g, (size_t)cap * sizeof(wgroup));
-                if (!pg) return BL_ENOMEM;
-                w->g = pg;
-                w->cap = cap;
-            }
+            int st = bl_grow(w->ctx, (void **)&w->g, &w->cap, w->ng + 1, sizeof(wgroup),
+                             "element groups");
+            if (st) return st;
             gi = w->ng++;
             w->g[gi] = k;
         }

@@ -70,18 +70,6 @@ static int merr(mrd *r, int status, const char *fmt, ...)
     return st;
 }
 
-static int grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz)
-{
-    if (need <= *cap) return BL_OK;
-    int nc = *cap ? *cap : 16;
-    while (nc < need) nc *= 2;
-    void *p = bl_realloc(ctx, *arr, (size_t)nc * sz);
-    if (!p) return BL_ENOMEM;
-    *arr = p;
-    *cap = nc;
-    return BL_OK;
-}
-
 /* Next whitespace-separated token (NUL-terminated in place), NULL at end of file. */
 static char *tok(mrd *r)
 {
@@ -145,7 +133,8 @@ static int find_group(mrd *r, int dim, int tag, int create)
     for (int i = 0; i < r->ngrp; i++)
         if (r->grp[i].dim == dim && r->grp[i].tag == tag) return i;
     if (!create) return -1;
-    if (grow(r->ctx, (void **)&r->grp, &r->cap_grp, r->ngrp + 1, sizeof(mgroup))) return -2;
+    if (bl_grow(r->ctx, (void **)&r->grp, &r->cap_grp, r->ngrp + 1, sizeof(mgroup),
+                "physical groups")) return -2;
     mgroup *g = &r->grp[r->ngrp];
     memset(g, 0, sizeof *g);
     g->dim = dim;
@@ -209,8 +198,10 @@ static int read_entity(mrd *r, int dim)
         if ((st = get_double(r, dim ? "a bounding-box coordinate" : "a point coordinate", &x)))
             return st;
     if ((st = get_count(r, "the number of physical tags", &np))) return st;
-    if ((st = grow(r->ctx, (void **)&r->ent, &r->cap_ent, r->nent + 1, sizeof(ment))) ||
-        (st = grow(r->ctx, (void **)&r->phys, &r->cap_phys, r->nphys + np, sizeof(int))))
+    if ((st = bl_grow(r->ctx, (void **)&r->ent, &r->cap_ent, r->nent + 1, sizeof(ment),
+                      "entities")) ||
+        (st = bl_grow(r->ctx, (void **)&r->phys, &r->cap_phys, r->nphys + np, sizeof(int),
+                      "physical tags")))
         return st;
     ment *e = &r->ent[r->nent++];
     e->dim = dim;
@@ -360,11 +351,13 @@ static int group_part(mrd *r, mgroup *g, int is_beam, int *part, int *mat, int *
 static int group_add(mrd *r, mgroup *g, const int *nodes, int nn, int el)
 {
     int st;
-    if ((st = grow(r->ctx, (void **)&g->nodes, &g->cap_n, g->nn + nn, sizeof(int)))) return st;
+    if ((st = bl_grow(r->ctx, (void **)&g->nodes, &g->cap_n, g->nn + nn, sizeof(int),
+                      "nodes"))) return st;
     memcpy(g->nodes + g->nn, nodes, (size_t)nn * sizeof(int));
     g->nn += nn;
     if (el >= 0) {
-        if ((st = grow(r->ctx, (void **)&g->els, &g->cap_e, g->ne + 1, sizeof(int)))) return st;
+        if ((st = bl_grow(r->ctx, (void **)&g->els, &g->cap_e, g->ne + 1, sizeof(int),
+                          "elements"))) return st;
         g->els[g->ne++] = el;
     }
     return BL_OK;

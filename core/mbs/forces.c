@@ -24,13 +24,9 @@ static int new_force(bl_mbs *s, const char *name, int type, bl_force **out)
     if (s->ready)
         return bl_ctx_error(s->ctx, BL_ESTATE, "force '%s': system already initialized",
                             name ? name : "");
-    if (s->nf >= s->cap_f) {
-        int nc = s->cap_f ? 2 * s->cap_f : 8;
-        void *p = bl_realloc(s->ctx, s->forces, (size_t)nc * sizeof(bl_force));
-        if (!p) return BL_ENOMEM;
-        s->forces = p;
-        s->cap_f = nc;
-    }
+    int st = bl_grow(s->ctx, (void **)&s->forces, &s->cap_f, s->nf + 1, sizeof(bl_force),
+                     "force elements");
+    if (st) return st;
     bl_force *f = &s->forces[s->nf];
     memset(f, 0, sizeof *f);
     snprintf(f->name, sizeof f->name, "%s", name && *name ? name : "force");

@@ -65,13 +65,9 @@ int bl_mbs_add_joint(bl_mbs *s, const char *name, int type, const bl_marker *mi,
     if (mi->body == mj->body)
         return bl_ctx_error(s->ctx, BL_EINVAL, "%s: both markers are on body '%s'", who,
                             s->bodies[mi->body].name);
-    if (s->nj >= s->cap_j) {
-        int nc = s->cap_j ? 2 * s->cap_j : 8;
-        void *p = bl_realloc(s->ctx, s->joints, (size_t)nc * sizeof(bl_joint));
-        if (!p) return BL_ENOMEM;
-        s->joints = p;
-        s->cap_j = nc;
-    }
+    if ((st = bl_grow(s->ctx, (void **)&s->joints, &s->cap_j, s->nj + 1, sizeof(bl_joint),
+                      "joints")))
+        return st;
     bl_joint *j = &s->joints[s->nj];
     memset(j, 0, sizeof *j);
     snprintf(j->name, sizeof j->name, "%s", name && *name ? name : "joint");

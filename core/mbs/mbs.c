@@ -82,25 +82,14 @@ void bl_mbs_free(bl_mbs **ps)
     *ps = NULL;
 }
 
-static int grow(bl_ctx *ctx, void **arr, int *cap, int n, size_t sz)
-{
-    if (n < *cap) return 0;
-    int nc = *cap ? 2 * *cap : 8;
-    void *p = bl_realloc(ctx, *arr, (size_t)nc * sz);
-    if (!p) return BL_ENOMEM;
-    memset((char *)p + (size_t)*cap * sz, 0, (size_t)(nc - *cap) * sz);
-    *arr = p;
-    *cap = nc;
-    return 0;
-}
-
 static bl_body *new_body(bl_mbs *s, const char *name, int type)
 {
     if (s->ready) {
         bl_ctx_error(s->ctx, BL_ESTATE, "body '%s': the system is already initialized", name);
         return NULL;
     }
-    if (grow(s->ctx, (void **)&s->bodies, &s->cap_b, s->nb, sizeof(bl_body))) return NULL;
+    if (bl_grow(s->ctx, (void **)&s->bodies, &s->cap_b, s->nb + 1, sizeof(bl_body), "bodies"))
+        return NULL;
     bl_body *b = &s->bodies[s->nb];
     memset(b, 0, sizeof *b);
     snprintf(b->name, sizeof b->name, "%s", name && *name ? name : "body");
