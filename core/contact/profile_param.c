@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "atomic.h"
 #include "contact_profile.h"
 
 #ifndef M_PI
@@ -193,10 +194,9 @@ int bl_profile_rail(bl_ctx *ctx, const bl_rail_params *r, bl_profile **out)
 int bl_profile_write(bl_ctx *ctx, const bl_profile *p, const char *path, double ds,
                      int simpack)
 {
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f) return bl_ctx_error(ctx, BL_EIO, "cannot write profile '%s'", tmp);
+    bl_out *o = bl_out_open(ctx, path);
+    if (!o) return BL_EIO;
+    FILE *f = bl_out_file(o);
     if (simpack)
         fprintf(f, "header.begin\n  version = 1\n  type = %d\nheader.end\nspline.begin\n"
                    "  approx.smooth = 0\n  comment = '%s (written by ballast)'\n"
@@ -213,14 +213,5 @@ int bl_profile_write(bl_ctx *ctx, const bl_profile *p, const char *path, double 
         fprintf(f, "  %.9f %.9f\n", y * 1e3, (simpack ? -z : z) * 1e3);
     }
     if (simpack) fprintf(f, "  point.end\nspline.end\n");
-    int bad = ferror(f);
-    if (fclose(f) || bad) {
-        remove(tmp);
-        return bl_ctx_error(ctx, BL_EIO, "error writing profile '%s'", tmp);
-    }
-    if (rename(tmp, path)) {
-        remove(tmp);
-        return bl_ctx_error(ctx, BL_EIO, "cannot rename '%s' to '%s'", tmp, path);
-    }
-    return BL_OK;
+    return bl_out_close(o, 1);
 }

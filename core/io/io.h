@@ -75,16 +75,5 @@ int bl_io_write_vtu(const bl_model *m, const char *path, const bl_io_field *fiel
 int bl_io_write_pvd(bl_ctx *ctx, const char *path, const char *const *files,
                     const double *times, int n);
 
-/* Atomic output shared by the writers: data go to "<path>.tmp-<pid>", renamed to path on
- * success, removed on failure. */
-struct bl_io_out;
-typedef struct bl_io_out bl_io_out;
-/* Start an atomic write; returns NULL (message in ctx) if the file cannot be created. */
-bl_io_out *bl_io_out_open(bl_ctx *ctx, const char *path);
-/* The stdio stream to write to. */
-void *bl_io_out_file(bl_io_out *o);
-/* Finish: ok != 0 flushes, checks for write errors and renames into place; ok == 0 (or
- * a write error) removes the temporary file.  Returns BL_OK or BL_EIO.  Frees o. */
-int bl_io_out_close(bl_io_out *o, int ok);
 
 #endif

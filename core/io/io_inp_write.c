@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "atomic.h"
 #include "io.h"
 
 /* Section groups: elements sharing a section keyword. */
@@ -357,10 +358,10 @@ int bl_io_write_inp(const bl_model *m, const char *path)
     w.ctx = m->ctx;
     int st = check_names(m);
     if (!st) st = make_groups(&w);
-    bl_io_out *o = st ? NULL : bl_io_out_open(m->ctx, path);
+    bl_out *o = st ? NULL : bl_out_open(m->ctx, path);
     if (!st && !o) st = BL_EIO;
     if (o) {
-        w.f = bl_io_out_file(o);
+        w.f = bl_out_file(o);
         fprintf(w.f, "** %s: written by ballast (%d nodes, %d elements)\n*HEADING\nballast model\n",
                 path, m->nnodes, m->nel);
         write_nodes_elements(&w);
@@ -370,7 +371,7 @@ int bl_io_write_inp(const bl_model *m, const char *path)
             write_sections(&w);
             write_bcs_loads(&w);
         }
-        int cst = bl_io_out_close(o, st == BL_OK);
+        int cst = bl_out_close(o, st == BL_OK);
         if (!st) st = cst;
     }
     bl_free(m->ctx, w.g);

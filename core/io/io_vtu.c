@@ -1,6 +1,6 @@
 /*
  * io_vtu.c -- VTK XML UnstructuredGrid (.vtu) and collection (.pvd) writers, and the
- * atomic-output helper used by every writer (write "<path>.tmp-<pid>", rename on success).
+ * writers go through the atomic output of atomic.h (write "<path>.tmp-<pid>", rename).
  *
  * Format: "VTK File Formats" (Kitware, VTK User's Guide, XML formats).  Cells: VTK_HEXAHEDRON
  * (12, same node order as C3D8), VTK_LINE (3) for beams and node-node springs, VTK_VERTEX
@@ -16,68 +16,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic.h"
 #include "io.h"
-
-/* ---- atomic output -------------------------------------------------------------------- */
-
-struct bl_io_out {
-    bl_ctx *ctx;
-    FILE *f;
-    char *path, *tmp;
-};
-
-bl_io_out *bl_io_out_open(bl_ctx *ctx, const char *path)
-{
-    size_t n = strlen(path);
-    bl_io_out *o = bl_calloc(ctx, 1, sizeof *o);
-    if (!o) return NULL;
-    o->ctx = ctx;
-    o->path = bl_malloc(ctx, n + 1);
-    o->tmp = bl_malloc(ctx, n + 32);
-    if (!o->path || !o->tmp) {
-        bl_free(ctx, o->path);
-        bl_free(ctx, o->tmp);
-        bl_free(ctx, o);
-        return NULL;
-    }
-    memcpy(o->path, path, n + 1);
-    snprintf(o->tmp, n + 32, "%s.tmp-%ld", path, (long)getpid());
-    o->f = fopen(o->tmp, "wb");
-    if (!o->f) {
-        bl_ctx_error(ctx, BL_EIO, "cannot write '%s': %s", path, strerror(errno));
-        bl_free(ctx, o->path);
-        bl_free(ctx, o->tmp);
-        bl_free(ctx, o);
-        return NULL;
-    }
-    return o;
-}
-
-void *bl_io_out_file(bl_io_out *o)
-{
-    return o->f;
-}
-
-int bl_io_out_close(bl_io_out *o, int ok)
-{
-    bl_ctx *ctx = o->ctx;
-    int st = BL_OK;
-    int bad = ferror(o->f);
-    if (fclose(o->f) || bad) {
-        if (ok) st = bl_ctx_error(ctx, BL_EIO, "error writing '%s' (disk full?)", o->path);
-        ok = 0;
-    }
-    if (ok && rename(o->tmp, o->path)) {
-        st = bl_ctx_error(ctx, BL_EIO, "cannot rename '%s' to '%s': %s", o->tmp, o->path,
-                          strerror(errno));
-        ok = 0;
-    }
-    if (!ok) remove(o->tmp);
-    bl_free(ctx, o->path);
-    bl_free(ctx, o->tmp);
-    bl_free(ctx, o);
-    return st;
-}
 
 /* ---- arrays of the .vtu --------------------------------------------------------------- */
 
@@ -265,10 +205,10 @@ int bl_io_write_vtu(const bl_model *m, const char *path, const bl_io_field *fiel
     varr a[64];
     int n = build_arrays(m, fields, nfields, a, &npd);
     if (n < 0) return n;
-    bl_io_out *o = bl_io_out_open(m->ctx, path);
+    bl_out *o = bl_out_open(m->ctx, path);
     if (o) {
-        write_vtu_body(bl_io_out_file(o), m, a, n, npd, binary);
-        st = bl_io_out_close(o, 1);
+        write_vtu_body(bl_out_file(o), m, a, n, npd, binary);
+        st = bl_out_close(o, 1);
     } else {
         st = BL_EIO;
     }
@@ -283,9 +223,9 @@ int bl_io_write_pvd(bl_ctx *ctx, const char *path, const char *const *files,
         if (!files[i] || !files[i][0] || !isfinite(times[i]))
             return bl_ctx_error(ctx, BL_EINVAL, "pvd '%s': entry %d needs a file name and a "
                                 "finite time", path, i + 1);
-    bl_io_out *o = bl_io_out_open(ctx, path);
+    bl_out *o = bl_out_open(ctx, path);
     if (!o) return BL_EIO;
-    FILE *f = bl_io_out_file(o);
+    FILE *f = bl_out_file(o);
     fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
             "byte_order=\"%s\">\n<Collection>\n", is_little_endian() ? "LittleEndian" :
             "BigEndian");
@@ -296,5 +236,5 @@ int bl_io_write_pvd(bl_ctx *ctx, const char *path, const char *const *files,
                 name);
     }
     fprintf(f, "</Collection>\n</VTKFile>\n");
-    return bl_io_out_close(o, 1);
+    return bl_out_close(o, 1);
 }

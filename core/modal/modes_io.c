@@ -16,6 +16,7 @@
  *   end u64      FNV-1a 64 of every byte before it
  * Files are written to "<path>.tmp" and renamed, so a failed save keeps the old file.
  */
+#include "atomic.h"
 #include "modes.h"
 
 #include <errno.h>
@@ -88,31 +89,17 @@ int bl_modes_save(const bl_modes *m, const char *path)
 {
     if (!host_little_endian())
         return bl_ctx_error(m->ctx, BL_EUNSUP, "modes save: big-endian hosts are not supported");
-    size_t n = strlen(path);
-    char *tmp = bl_malloc(m->ctx, n + 5);
-    if (!tmp) return BL_ENOMEM;
-    memcpy(tmp, path, n);
-    memcpy(tmp + n, ".tmp", 5);
-    wstate w = {fopen(tmp, "wb"), BL_FNV_OFFSET, 0};
-    if (!w.f) {
-        int st = bl_ctx_error(m->ctx, BL_EIO, "modes save: cannot open %s for writing: %s", tmp,
-                              strerror(errno));
-        bl_free(m->ctx, tmp);
-        return st;
-    }
+    bl_out *o = bl_out_open(m->ctx, path);
+    if (!o) return BL_EIO;
+    wstate w = {bl_out_file(o), BL_FNV_OFFSET, 0};
     modes_write_body(&w, m);
     uint64_t h = w.h;
     if (!w.err && fwrite(&h, 8, 1, w.f) != 1) w.err = 1;
-    if (fclose(w.f) != 0) w.err = 1;
-    if (w.err || rename(tmp, path) != 0) {
-        int st = bl_ctx_error(m->ctx, BL_EIO, "modes save: writing %s failed: %s", path,
-                              strerror(errno));
-        remove(tmp);
-        bl_free(m->ctx, tmp);
-        return st;
+    if (w.err && !ferror(w.f)) {
+        bl_out_close(o, 0);
+        return bl_ctx_error(m->ctx, BL_EIO, "modes save: writing '%s' failed", path);
     }
-    bl_free(m->ctx, tmp);
-    return BL_OK;
+    return bl_out_close(o, 1);
 }
 
 typedef struct rstate {
