@@ -14,6 +14,7 @@
 #include "bl_lua.h"
 #include "io.h"
 #include "modal.h"
+#include "modal_truncation.h"
 #include "modes.h"
 
 #define MODES_T "ballast.Modes"
@@ -48,7 +49,7 @@ static int modes_gc(lua_State *L)
 
 static lmodes *push_modes(lua_State *L)
 {
-    lmodes *u = lua_newuserdatauv(L, sizeof *u, 0);
+    lmodes *u = lua_newuserdatauv(L, sizeof *u, 1);   /* user value: modes.truncation */
     memset(u, 0, sizeof *u);
     luaL_setmetatable(L, MODES_T);
     return u;
@@ -225,11 +226,144 @@ static int damping_apply(const ldamp *d, bl_assembly *a, bl_modes *m)
     return st;
 }
 
-/* Model:modal{count=, range={f1,f2}, shift=, damping=, enrich=, block=, tol=, sturm=} */
+/* ---- modal-truncation check (core/modal/modal_truncation.c) --------------------------- */
+
+#define TRUNC_RAIL_MAX 64   /* rail nodes sampled (evenly along the set) */
+
+typedef struct ltrunc {
+    int nf, has_loads;      /* patterns; the first is the model's loads when has_loads */
+    int *node;              /* per pattern: rail node (0-based), -1 for the loads */
+    double *F;              /* neq x nf */
+    double *out;            /* 3 nf: ratio, static, modal compliance */
+} ltrunc;
+
+static void trunc_free(ltrunc *t)
+{
+    free(t->node), free(t->F), free(t->out);
+    memset(t, 0, sizeof *t);
+}
+
+/* Does the model carry loads (nodal or gravity)? */
+static int model_has_loads(const bl_model *m)
+{
+    if (m->gravity[0] != 0 || m->gravity[1] != 0 || m->gravity[2] != 0) return 1;
+    for (size_t i = 0; i < 6 * (size_t)m->nnodes; i++)
+        if (m->load[i] != 0) return 1;
+    return 0;
+}
+
+/* Load patterns: the assembled loads (if any) and unit vertical (uz) loads at up to
+ * TRUNC_RAIL_MAX nodes of the node set "rail" (the track builders' flexible rails). */
+static int trunc_patterns(bl_assembly *a, const bl_model *m, ltrunc *t)
+{
+    int n = a->dof->neq, st = 0, is = bl_model_find_set(m, "rail", 0), nr = 0, *rn = NULL;
+    memset(t, 0, sizeof *t);
+    t->has_loads = model_has_loads(m);
+    if (t->has_loads && (st = bl_assembly_build(a, BL_ASM_F)) != 0) return st;
+    if (is >= 0) {
+        const bl_set *rs = &m->set[is];
+        int want = rs->n < TRUNC_RAIL_MAX ? rs->n : TRUNC_RAIL_MAX;
+        rn = malloc(sizeof(int) * (size_t)(want > 0 ? want : 1));
+        for (int k = 0; rn && k < want; k++) {
+            int node = rs->items[want > 1 ? (int)((long)k * (rs->n - 1) / (want - 1)) : 0];
+            if (a->dof->eq[6 * node + 2] >= 0) rn[nr++] = node;
+        }
+    }
+    t->nf = t->has_loads + nr;
+    if (t->nf == 0) {
+        free(rn);
+        return BL_OK;
+    }
+    t->node = malloc(sizeof(int) * (size_t)t->nf);
+    t->F = calloc((size_t)n * t->nf, sizeof(double));
+    t->out = malloc(sizeof(double) * 3 * (size_t)t->nf);
+    if (!t->node || !t->F || !t->out || (nr && !rn)) {
+        free(rn);
+        trunc_free(t);
+        return bl_ctx_error(a->ctx, BL_ENOMEM, "modal truncation check: out of memory");
+    }
+    if (t->has_loads) {
+        t->node[0] = -1;
+        memcpy(t->F, a->f, sizeof(double) * (size_t)n);
+    }
+    for (int k = 0; k < nr; k++) {
+        int j = t->has_loads + k;
+        t->node[j] = rn[k];
+        t->F[(size_t)j * n + a->dof->eq[6 * rn[k] + 2]] = 1.0;
+    }
+    for (int i = 0; i < 3 * t->nf; i++) t->out[i] = NAN;
+    free(rn);
+    return BL_OK;
+}
+
+/* The warning for a captured share below BL_MODAL_TRUNCATION_WARN (empty when fine). */
+static void trunc_warning(const ltrunc *t, const bl_modes *m, int worst, char *buf, size_t len)
+{
+    buf[0] = 0;
+    if (worst < 0 || !(t->out[3 * worst] < BL_MODAL_TRUNCATION_WARN)) return;
+    char where[96];
+    if (t->node[worst] < 0) snprintf(where, sizeof where, "under the model's loads");
+    else snprintf(where, sizeof where, "at rail node %d (uz)", t->node[worst] + 1);
+    snprintf(buf, len, "Model:modal: warning: the %d modes%s (up to %.4g Hz) capture only "
+             "%.1f %% of the static flexibility %s, so dynamic displacements there come out "
+             "too small; add static corrections at the loaded/rail nodes, e.g. model:modal{ "
+             "count = %d, enrich = { nodes = model:select{ set = \"rail\" } } }, or compute "
+             "more modes (figures in modes.truncation; check = false skips the check)",
+             m->nmodes, m->nenrich ? " and static corrections" : "",
+             m->nmodes ? m->freq[m->nmodes - 1] : 0.0, 100 * t->out[3 * worst], where,
+             m->nmodes);
+}
+
+/* modes.truncation = { captured =, loads = {captured, static, modal}, rail = {captured,
+ * mean, node, nodes}, warning = } as the user value of the Modes at idx; warns on stderr. */
+static void trunc_publish(lua_State *L, int idx, const ltrunc *t, const bl_modes *m)
+{
+    int worst = -1, nrail = 0, wrail = -1;
+    double mean = 0;
+    for (int k = 0; k < t->nf; k++) {
+        double r = t->out[3 * k];
+        if (isnan(r)) return;   /* shifted solve: no static flexibility to compare with */
+        if (worst < 0 || r < t->out[3 * worst]) worst = k;
+        if (t->node[k] >= 0) {
+            nrail++, mean += r;
+            if (wrail < 0 || r < t->out[3 * wrail]) wrail = k;
+        }
+    }
+    if (worst < 0) return;
+    lua_createtable(L, 0, 4);
+    lua_pushnumber(L, t->out[3 * worst]);
+    lua_setfield(L, -2, "captured");
+    if (t->has_loads) {
+        lua_createtable(L, 0, 3);
+        lua_pushnumber(L, t->out[0]), lua_setfield(L, -2, "captured");
+        lua_pushnumber(L, t->out[1]), lua_setfield(L, -2, "static");
+        lua_pushnumber(L, t->out[2]), lua_setfield(L, -2, "modal");
+        lua_setfield(L, -2, "loads");
+    }
+    if (nrail) {
+        lua_createtable(L, 0, 4);
+        lua_pushnumber(L, t->out[3 * wrail]), lua_setfield(L, -2, "captured");
+        lua_pushnumber(L, mean / nrail), lua_setfield(L, -2, "mean");
+        lua_pushinteger(L, t->node[wrail] + 1), lua_setfield(L, -2, "node");
+        lua_pushinteger(L, nrail), lua_setfield(L, -2, "nodes");
+        lua_setfield(L, -2, "rail");
+    }
+    char msg[768];
+    trunc_warning(t, m, worst, msg, sizeof msg);
+    if (msg[0]) {
+        lua_pushstring(L, msg);
+        lua_setfield(L, -2, "warning");
+        fprintf(stderr, "%s\n", msg);
+    }
+    lua_setiuservalue(L, idx, 1);
+}
+
+/* Model:modal{count=, range={f1,f2}, shift=, damping=, enrich=, block=, tol=, sturm=,
+ * check=} */
 static int m_modal(lua_State *L)
 {
     static const char *const keys[] = {"count", "range", "shift", "damping", "enrich",
-                                       "block", "tol", "sturm", NULL};
+                                       "block", "tol", "sturm", "check", NULL};
     const char *fn = "Model:modal";
     bl_model *model = bl_lua_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) {
@@ -245,14 +379,21 @@ static int m_modal(lua_State *L)
     if (lua_getfield(L, 2, "enrich") != LUA_TNIL)
         enrich_parse(L, -1, model->nnodes, &enodes, &enn, &emask);
     lua_pop(L, 1);
+    int check = bl_lua_optboolean_field(L, 2, fn, "check", 1);
     damping_parse(L, &dmp);
     bl_assembly *a = NULL;
     lmodes *u = push_modes(L);
+    int ui = lua_gettop(L);
+    ltrunc tr;
+    memset(&tr, 0, sizeof tr);
     int st = bl_assembly_new(ctx, model, &a), *eq = NULL;
     if (!st) st = bl_assembly_build(a, BL_ASM_K | BL_ASM_M);
     if (!st && enodes) {
         eq = enrich_eqs(a, enodes, enn, emask, &o.nenrich);
         if (o.nenrich == 0) st = bl_ctx_error(ctx, BL_EINVAL, "enrich selects no free DOF");
+    }
+    if (!st && check && (st = trunc_patterns(a, model, &tr)) == 0) {
+        o.trunc_F = tr.F, o.trunc_nf = tr.nf, o.trunc_out = tr.out;
     }
     o.enrich = eq;
     o.fingerprint = bl_modal_fingerprint(model);
@@ -263,9 +404,30 @@ static int m_modal(lua_State *L)
     free(enodes);
     free(dmp.z);
     bl_assembly_free(&a);
-    if (st) return bl_lua_fail(L, fn);
+    if (st) {
+        trunc_free(&tr);
+        return bl_lua_fail(L, fn);
+    }
+    if (tr.nf > 0) trunc_publish(L, ui, &tr, u->m);
+    trunc_free(&tr);
+    lua_settop(L, ui);
     return 1;
 }
+
+/* model:fingerprint() -> the 16-hex-digit FNV-1a fingerprint a modes file is checked
+ * against (bl_modal_fingerprint): equal for equal nodes, constraints, elements, materials,
+ * sections, whatever process built the model. */
+static int m_fingerprint(lua_State *L)
+{
+    char hex[17];
+    snprintf(hex, sizeof hex, "%016llx",
+             (unsigned long long)bl_modal_fingerprint(bl_lua_checkmodel(L, 1)));
+    lua_pushstring(L, hex);
+    return 1;
+}
+
+/* The bl_modes of a ballast.Modes at idx (raises a type error otherwise); borrowed. */
+struct bl_modes *bl_lua_checkmodes(lua_State *L, int idx) { return checkmodes(L, idx)->m; }
 
 /* modes:save(path) */
 static int modes_save(lua_State *L)
@@ -483,6 +645,7 @@ static int modes_index(lua_State *L)
     else if (!strcmp(k, "ndof")) lua_pushinteger(L, m->ndof);
     else if (!strcmp(k, "orth_error")) lua_pushnumber(L, m->orth_err);
     else if (!strcmp(k, "sturm_count")) lua_pushinteger(L, m->sturm_count);
+    else if (!strcmp(k, "truncation")) lua_getiuservalue(L, 1, 1);
     else if (!strcmp(k, "max_residual")) {
         double r = 0;
         for (int j = 0; j < m->nmodes; j++) r = fmax(r, m->resid[j]);
@@ -522,6 +685,7 @@ void bl_lua_open_modal(lua_State *L)
                                     {NULL, NULL}};
     bl_lua_newclass(L, MODES_T, methods, meta);
     bl_lua_model_addmethod(L, "modal", m_modal);
+    bl_lua_model_addmethod(L, "fingerprint", m_fingerprint);
     lua_pushcfunction(L, l_load_modes);
     lua_setfield(L, -2, "load_modes");
 }

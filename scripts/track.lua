@@ -303,6 +303,10 @@ local function nearest_in(xs, x)
 end
 M._nearest_in = nearest_in
 
+-- The rails in the order every builder numbers them (right first).
+local RAIL_SIDES = { "right", "left" }
+M._RAIL_SIDES = RAIL_SIDES
+
 -- Pads: x/y/z spring-dampers between the rail node above each supported sleeper and the
 -- sleeper's rail-seat node.  Returns the number of springs.
 local function add_pads(m, rails, sleepers, pad, unsupported)
@@ -311,7 +315,10 @@ local function add_pads(m, rails, sleepers, pad, unsupported)
   local n = 0
   for k, s in ipairs(sleepers) do
     if not skip[k] then
-      for _, rn in pairs(rails) do
+      -- a fixed order (right, then left): pairs() over the string keys would follow the
+      -- per-process hash seed and number the pads differently in every run (issue 13)
+      for _, side in ipairs(RAIL_SIDES) do
+        local rn = rails[side]
         local ir, dr = nearest_in(rn.x, s.x)
         local is, ds = nearest_in(s.y, rn.y)
         if dr > 1e-6 or ds > 1e-6 then

@@ -715,6 +715,17 @@ static void modal_stats_publish(bl_ctx *ctx, const bl_modal_stats *s)
     bl_ctx_stat_set(ctx, "modal.nrestart", s->nrestart);
 }
 
+static int modal_truncation_hook(bl_modal_work *w, const bl_modal_opts *o, bl_modes *m)
+{
+    if (!o->trunc_F || !o->trunc_out)
+        return bl_ctx_error(w->ctx, BL_EINVAL, "modal: trunc_nf > 0 needs trunc_F and trunc_out");
+    if (w->sigma != 0) {
+        for (int i = 0; i < 3 * o->trunc_nf; i++) o->trunc_out[i] = NAN;
+        return BL_OK;
+    }
+    return bl_modal_truncation_work(w, m, o->trunc_F, o->trunc_nf, o->trunc_out);
+}
+
 static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
                             const bl_modal_opts *o, bl_modes **out)
 {
@@ -735,6 +746,8 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
     if ((st = modal_compute(w, o, count, &nfound, &lam, &X, &nret, &q)) == 0 &&
         (st = modal_finish(w, o, K, M, lam, X, nfound, nret, &q, out)) == 0 && o->nenrich > 0)
         st = bl_modal_enrich_work(w, K, M, o->enrich, o->nenrich, out);
+    if (!st && o->trunc_nf > 0)   /* truncation check with this factorization (sigma = 0) */
+        st = modal_truncation_hook(w, o, *out);
     have_q = q.res != NULL && o->nenrich == 0;
     modal_q_free(w->ctx, &q);
     bl_free(w->ctx, lam);

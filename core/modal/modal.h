@@ -49,6 +49,13 @@ typedef struct bl_modal_opts {
     int nenrich;
     uint64_t fingerprint; /* stored in the result (the caller's model hash) */
     FILE *progress_out;   /* NULL = stderr */
+    /* modal-truncation check (modal_truncation.h) with the solve's own factorization, run
+     * when trunc_nf > 0 and sigma = 0: trunc_F holds trunc_nf load patterns (ndof x nf,
+     * column-major), trunc_out receives 3 values per pattern (ratio, static, modal
+     * compliance); with sigma != 0 trunc_out is set to NAN. */
+    const double *trunc_F;
+    int trunc_nf;
+    double *trunc_out;
 } bl_modal_opts;
 
 /* Timings and counts of the latest solve (also mirrored in ctx stats "modal.*"). */

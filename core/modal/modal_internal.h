@@ -76,4 +76,9 @@ int bl_modal_dense(bl_modal_work *w, int want, int *nfound, double **lam, double
 int bl_modal_enrich_work(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
                          const int *dofs, int nd, bl_modes **m);
 
+/* The modal-truncation check with the work's factorization of K (sigma must be 0); see
+ * bl_modal_truncation (modal_truncation.h). */
+int bl_modal_truncation_work(bl_modal_work *w, const bl_modes *m, const double *F, int nf,
+                             double *out);
+
 #endif
