@@ -14,6 +14,7 @@
 
 #include "bl_lua.h"
 #include "l_model.h"
+#include "dof.h"
 #include "element.h"
 #include "mesher.h"
 #include "model.h"
@@ -563,20 +564,6 @@ static void thousands(char *buf, size_t n, long long v)
     buf[o] = 0;
 }
 
-static int free_dofs(const bl_model *m)
-{
-    unsigned char *nd = malloc((size_t)(m->nnodes ? m->nnodes : 1));
-    if (!nd) return -1;
-    bl_model_node_dofs(m, nd);
-    int n = 0;
-    for (int i = 0; i < m->nnodes; i++)
-        for (int d = 0; d < nd[i]; d++) n += !((m->fixed[i] >> d) & 1);
-    for (int e = 0; m->incompatible_dofs == BL_INCOMPAT_GLOBAL && e < m->nel; e++)
-        n += 9 * (m->el[e].type == BL_EL_HEX8 && m->el[e].variant != BL_HEX_FULL); /* dof.c */
-    free(nd);
-    return n;
-}
-
 static int m_tostring(lua_State *L)
 {
     bl_model *m = bl_lua_checkmodel(L, 1);
@@ -586,7 +573,9 @@ static int m_tostring(lua_State *L)
     char n1[32], n2[32], line[160];
     luaL_buffinit(L, &b);
     thousands(n1, sizeof n1, m->nnodes);
-    thousands(n2, sizeof n2, free_dofs(m));
+    int ndof = bl_dof_count(m->ctx, m); /* what the solvers number (dof.c) */
+    if (ndof < 0) snprintf(n2, sizeof n2, "?");
+    else thousands(n2, sizeof n2, ndof);
     snprintf(line, sizeof line, "Model: %s nodes, %s DOF", n1, n2);
     luaL_addstring(&b, line);
     for (int k = 0; k < 4; k++) {
@@ -696,7 +685,11 @@ static int m_index(lua_State *L)
     const char *k = luaL_checkstring(L, 2);
     if (!strcmp(k, "nnodes")) lua_pushinteger(L, m->nnodes);
     else if (!strcmp(k, "nelements")) lua_pushinteger(L, m->nel);
-    else if (!strcmp(k, "ndof")) lua_pushinteger(L, free_dofs(m));
+    else if (!strcmp(k, "ndof")) {
+        int nd = bl_dof_count(m->ctx, m); /* what the solvers number (dof.c) */
+        if (nd < 0) bl_lua_fail(L, "Model.ndof");
+        lua_pushinteger(L, nd);
+    }
     else if (!strcmp(k, "mass")) lua_pushnumber(L, bl_model_part_mass(m, -1));
     else if (!strcmp(k, "merge_tol")) lua_pushnumber(L, m->merge_tol);
     else if (!strcmp(k, "parts")) push_names(L, m->npart, m->part ? m->part[0].name : NULL, sizeof(bl_part));

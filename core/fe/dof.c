@@ -139,3 +139,13 @@ void bl_dof_expand(const bl_dofmap *d, const double *ufree, double *u6)
             u6[6 * i + k] = e >= 0 ? (ufree ? ufree[e] : 0.0) : c >= 0 ? d->c_val[c] : 0.0;
         }
 }
+
+int bl_dof_count(bl_ctx *ctx, const bl_model *m)
+{
+    bl_dofmap *d = NULL;
+    int st = bl_dof_number(ctx, m, &d);
+    if (st < 0) return st;
+    int n = d->neq;
+    bl_dof_free(ctx, &d);
+    return n;
+}

@@ -45,6 +45,10 @@ int bl_dof_internal_element(const bl_dofmap *d, int j);
 /* Number the DOFs of m.  *out is owned by the caller (bl_dof_free). */
 int bl_dof_number(bl_ctx *ctx, const bl_model *m, bl_dofmap **out);
 void bl_dof_free(bl_ctx *ctx, bl_dofmap **d);
+/* Number of free DOFs (equations) the solvers will see for m, i.e. bl_dof_number's neq
+ * (beam/solid rotations fixed by beam_solid, incompatible-mode internals included), or a
+ * status < 0 (message in ctx). */
+int bl_dof_count(bl_ctx *ctx, const bl_model *m);
 
 /* Global free-DOF vector (neq) -> per-node 6-vector field (6*nnodes) including the
  * prescribed values at constrained DOFs; absent DOFs are 0. */

@@ -153,7 +153,7 @@ static int push_file(inp *p, const char *path)
     if (p->depth >= INP_MAX_DEPTH)
         return perr(p, BL_EPARSE, "*INCLUDE nested deeper than %d files", INP_MAX_DEPTH);
     int st = bl_grow(p->ctx, (void **)&p->files, &p->cap_files, p->nfiles + 1,
-                         sizeof(char *));
+                     sizeof(char *), "included files");
     if (st) return st;
     size_t len = strlen(path);
     char *name = bl_malloc(p->ctx, len + 1);

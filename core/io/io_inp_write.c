@@ -161,9 +161,9 @@ static int make_groups(wr *w)
         for (int j = 0; gi < 0 && j < w->ng; j++)
             if (same_key(&w->g[j], &k)) gi = j;
         if (gi < 0) {
-            int st = bl_grow(w->ctx, (void **)&w->g, &w->cap, w->ng + 1, sizeof(wgroup),
-                             "element groups");
-            if (st) return st;
+            if ((st = bl_grow(w->ctx, (void **)&w->g, &w->cap, w->ng + 1, sizeof(wgroup),
+                              "element groups")))
+                return st;
             gi = w->ng++;
             w->g[gi] = k;
         }

@@ -213,4 +213,20 @@ do
   T.raises(function() ballast.model{ merge_tol = -1 } end, "merge_tol", "merge_tol")
 end
 
+-- tostring(model) counts the DOFs the solver numbers: a beam on a hex block with
+-- beam_solid = "fix" loses the shared nodes' rotations (dof.c), as solve_static reports
+do
+  local m = ballast.model{ beam_solid = "fix" }
+  m:material{ name = "s", E = 1e9, nu = 0.3, rho = 1 }
+  m:section{ name = "r", A = 1e-2, Iyy = 1e-5, Izz = 1e-5, J = 1e-5 }
+  m:block{ box = {{0, 0, 0}, {1, 1, 1}}, n = 1, material = "s" }
+  m:fix{ nodes = m:select{ plane = { point = {0, 0, 0}, normal = {0, 0, 1} } } }
+  m:beam{ from = {0, 0, 1}, to = {1, 0, 1}, n = 1, section = "r", material = "s" }
+  m:load{ nodes = m:select{ plane = { point = {0, 0, 1}, normal = {0, 0, 1} } }, force = {0, 0, -1} }
+  local r = m:solve_static{}
+  -- 4 top nodes x 3 translations; the 2 beam nodes' rotations are fixed by beam_solid
+  T.eq(r.neq, 12, "solver equations")
+  T.check(tostring(m):find("Model: 8 nodes, 12 DOF", 1, true), "tostring DOF = solver's: " .. tostring(m))
+end
+
 T.done()
