@@ -190,7 +190,7 @@ static int l_plot(lua_State *L)
         lua_setfield(L, -2, "axes");
     }
     if (csv) {
-        if (bl_plot_csv(ctx, s, (int)ns, o.xlabel, csv)) bl_lua_fail(L, fn);
+        if (bl_plot_csv(ctx, s, (int)ns, o.xlabel, o.ylabel, csv)) bl_lua_fail(L, fn);
         lua_pushstring(L, csv);
         lua_setfield(L, -2, "csv");
     }

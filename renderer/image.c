@@ -47,6 +47,11 @@ void bl_image_free(bl_image **img)
     *img = NULL;
 }
 
+int bl_draw_interrupted(const bl_ctx *ctx)
+{
+    return ctx && ctx->interrupt;
+}
+
 unsigned bl_image_get(const bl_image *img, int x, int y)
 {
     if (x < 0 || y < 0 || x >= img->w || y >= img->h) return 0;
@@ -140,16 +145,17 @@ static int clip_param(double ax, double ay, double bx, double by, double x0, dou
 }
 
 /* Split a polyline into dashes of length dash (pixels, gaps equal) and rasterize the
- * pieces that fall in the mask.  The dash pattern runs on the arc length s from the first
- * point: period k is "on" for s in [2k dash, (2k + 1) dash).  Each segment visits only the
- * periods of its part inside the mask, counted by an integer, so the loop always ends
- * (an accumulated phase could get stuck when the remaining length of a dash falls below
- * the spacing of doubles near the arc length: the old hang of dashed plots) and a long
- * segment off screen costs nothing.  Stops early when the image's context is interrupted. */
+ * pieces that fall in the mask.  The pattern runs on the arc length from the first point
+ * (kept modulo the period 2 dash): "on" for the first dash of each period.  A segment is
+ * first clipped to the mask, and its visible part (at most the mask's diagonal) walks the
+ * periods with an integer counter, so the loop always ends and a long segment off screen
+ * costs nothing.  (The old loop advanced an accumulated phase and stalled when the rest of
+ * a dash fell below the spacing of doubles near the arc length: the hang of dashed plots.)
+ * Stops early when the image's context is interrupted. */
 static void mask_polyline(mask *mk, const double *xy, int n, double r, double dash,
                           const bl_ctx *ctx)
 {
-    double arc = 0; /* arc length at the start of segment i */
+    double phase = 0, period = 2 * dash; /* arc length at the segment start, mod period */
     double bx0 = mk->x0 - r - 1, by0 = mk->y0 - r - 1;
     double bx1 = mk->x0 + mk->w + r + 1, by1 = mk->y0 + mk->h + r + 1;
     for (int i = 0; i + 1 < n; i++) {
@@ -159,23 +165,20 @@ static void mask_polyline(mask *mk, const double *xy, int n, double r, double da
         double L = hypot(bx - ax, by - ay), t0, t1;
         if (!isfinite(L)) continue;
         int in = clip_param(ax, ay, bx, by, bx0, by0, bx1, by1, &t0, &t1);
-        if (in && dash <= 0) {
-            mask_segment(mk, ax + (bx - ax) * t0, ay + (by - ay) * t0, ax + (bx - ax) * t1,
-                         ay + (by - ay) * t1, r);
-        } else if (in && L > 0) {
-            double s0 = arc + t0 * L, s1 = arc + t1 * L, period = 2 * dash;
-            for (double k = floor(s0 / period); k * period < s1; k++) {
-                double on0 = fmax(s0, k * period), on1 = fmin(s1, k * period + dash);
-                if (on1 > on0) {
-                    double u0 = (on0 - arc) / L, u1 = (on1 - arc) / L;
-                    mask_segment(mk, ax + (bx - ax) * u0, ay + (by - ay) * u0,
-                                 ax + (bx - ax) * u1, ay + (by - ay) * u1, r);
-                }
-            }
+        double dx = bx - ax, dy = by - ay;
+        if (in && (dash <= 0 || L == 0)) {
+            mask_segment(mk, ax + dx * t0, ay + dy * t0, ax + dx * t1, ay + dy * t1, r);
         } else if (in) {
-            mask_segment(mk, ax, ay, ax, ay, r);
+            double p = fmod(phase + t0 * L, period), V = (t1 - t0) * L;
+            /* dash k covers [k period - p, k period - p + dash] of the visible part */
+            for (int k = 0; k * period - p < V && k < 1000000; k++) {
+                double q0 = fmax(0, k * period - p), q1 = fmin(V, k * period - p + dash);
+                if (q1 <= q0) continue;
+                double u0 = t0 + q0 / L, u1 = t0 + q1 / L;
+                mask_segment(mk, ax + dx * u0, ay + dy * u0, ax + dx * u1, ay + dy * u1, r);
+            }
         }
-        arc += L;
+        if (dash > 0) phase = fmod(phase + L, period);
     }
 }
 
@@ -207,7 +210,7 @@ void bl_draw_polyline(bl_image *img, const double *xy, int n, double w, unsigned
     if (!mk.m) return; /* drawing is best effort; out of memory leaves the image as is */
     if (n == 1) mask_segment(&mk, xy[0], xy[1], xy[0], xy[1], r);
     else mask_polyline(&mk, xy, n, r, dash, img->ctx);
-    for (int y = 0; y < mk.h; y++)
+    for (int y = 0; y < mk.h && !bl_draw_interrupted(img->ctx); y++)
         for (int x = 0; x < mk.w; x++) {
             float c = mk.m[(size_t)y * (size_t)mk.w + (size_t)x];
             if (c > 0) blend(img, mk.x0 + x, mk.y0 + y, rgb, alpha * c);
@@ -242,9 +245,10 @@ void bl_draw_polygon(bl_image *img, const double *xy, int n, unsigned rgb, doubl
         ymin = fmin(ymin, xy[2 * i + 1]);
         ymax = fmax(ymax, xy[2 * i + 1]);
     }
-    int x0 = (int)fmax(0, floor(xmin)), x1 = (int)fmin(img->w, ceil(xmax));
-    int y0 = (int)fmax(0, floor(ymin)), y1 = (int)fmin(img->h, ceil(ymax));
-    for (int y = y0; y < y1; y++)
+    if (!(xmin <= xmax && ymin <= ymax)) return; /* NaN coordinates */
+    int x0 = (int)fmin(fmax(0, floor(xmin)), img->w), x1 = (int)fmax(fmin(img->w, ceil(xmax)), 0);
+    int y0 = (int)fmin(fmax(0, floor(ymin)), img->h), y1 = (int)fmax(fmin(img->h, ceil(ymax)), 0);
+    for (int y = y0; y < y1 && !bl_draw_interrupted(img->ctx); y++)
         for (int x = x0; x < x1; x++) {
             int cnt = 0;
             for (int sy = 0; sy < 4; sy++)

@@ -25,6 +25,10 @@ typedef struct bl_image {
  * (BL_EINVAL otherwise, message names the size).  Free with bl_image_free. */
 int bl_image_new(bl_ctx *ctx, int w, int h, unsigned rgb, bl_image **out);
 void bl_image_free(bl_image **img);
+/* 1 when the context's interrupt flag (Ctrl-C) is set, without consuming it.  The drawing
+ * routines below poll it in their long loops and return early, leaving the image partly
+ * drawn; the caller (bl_plot_render, bl_render_frame) then reports BL_EINTR. */
+int bl_draw_interrupted(const bl_ctx *ctx);
 /* Read pixel (x, y) as 0xRRGGBB (0 when outside). */
 unsigned bl_image_get(const bl_image *img, int x, int y);
 
@@ -45,7 +49,7 @@ void bl_draw_polygon(bl_image *img, const double *xy, int n, unsigned rgb, doubl
 /* Text in the embedded stroke font (font.c).  size = em height in pixels (cap height is
  * 0.7 size).  (x, y) is the anchor; halign 0 left, 1 centre, 2 right; valign 0 baseline,
  * 1 middle of the capitals, 2 top of the capitals.  angle_deg 0 or 90 (reads bottom to
- * top).  UTF-8 input: ASCII plus ° µ ² ³ · ± Δ Φ α ε λ ν ρ σ τ φ ω; other code points
+ * top).  UTF-8 input: ASCII plus ° µ ² ³ · × ± Δ Φ α ε λ ν ρ σ τ φ ω; other code points
  * draw as '?'.
  * Returns the advance width in pixels. */
 double bl_draw_text(bl_image *img, const char *s, double x, double y, double size, int halign,

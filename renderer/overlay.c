@@ -26,7 +26,7 @@ static double nicenum(double x, int round_it)
 int bl_nice_ticks(double lo, double hi, int target, double *ticks, int max, double *step)
 {
     if (step) *step = 0;
-    if (!(isfinite(lo) && isfinite(hi)) || hi <= lo || max < 1) return 0;
+    if (!(isfinite(lo) && isfinite(hi) && isfinite(hi - lo)) || hi <= lo || max < 1) return 0;
     if (target < 2) target = 2;
     double range = nicenum(hi - lo, 0), d = nicenum(range / (target - 1), 1);
     double eps = 1e-9 * (hi - lo);
@@ -90,9 +90,25 @@ void bl_draw_colorbar(bl_image *img, int x, int y, int w, int h, int map, double
         bl_draw_text(img, lab, bx + bw + 0.55 * ts, py, 0.85 * ts, 0, 1, 0, ink);
     }
     if (caption && *caption) {
-        double cw = bl_text_width(caption, 0.9 * ts);
-        if (bx + cw > x + w - 2) bl_draw_text(img, caption, x + w - 2, y + 1.2 * ts, 0.9 * ts, 2, 0, 0, ink);
-        else bl_draw_text(img, caption, bx, y + 1.2 * ts, 0.9 * ts, 0, 0, 0, ink);
+        double at[4];
+        bl_colorbar_caption_at(x, y, w, caption, ts, 0, at);
+        bl_draw_text(img, caption, at[0], at[1], at[2], (int)at[3], 0, 0, ink);
+    }
+}
+
+void bl_colorbar_caption_at(int x, int y, int w, const char *caption, double ts, int legend,
+                            double at[4])
+{
+    double bx = x + (int)(0.6 * ts), cw = bl_text_width(caption, 0.9 * ts);
+    at[1] = y + 1.2 * ts;
+    at[2] = 0.9 * ts;
+    if (legend) {
+        at[0] = x + 0.6 * ts, at[3] = 0;
+    } else if (bx + cw > x + w - 2) {
+        /* too wide for the column: right-aligned so it runs on to the left */
+        at[0] = x + w - 2, at[3] = 2;
+    } else {
+        at[0] = bx, at[3] = 0;
     }
 }
 
@@ -101,7 +117,11 @@ void bl_draw_category_legend(bl_image *img, int x, int y, int w, int h, int ncat
 {
     unsigned ink = 0x202020;
     double lh = 1.4 * ts, sw = 1.1 * ts;
-    if (caption && *caption) bl_draw_text(img, caption, x + 0.6 * ts, y + 1.2 * ts, 0.9 * ts, 0, 0, 0, ink);
+    if (caption && *caption) {
+        double at[4];
+        bl_colorbar_caption_at(x, y, w, caption, ts, 1, at);
+        bl_draw_text(img, caption, at[0], at[1], at[2], (int)at[3], 0, 0, ink);
+    }
     for (int k = 0; k < ncat; k++) {
         double top = y + 2.0 * ts + k * lh;
         if (top + lh > y + h) break;

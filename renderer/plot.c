@@ -11,6 +11,7 @@
  * (matplotlib's "tab10").
  */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -95,23 +96,28 @@ static void data_range(const bl_series *s, int ns, double xa, double xb, double 
     if (r[2] > r[3]) r[2] = 0, r[3] = 1;
 }
 
+/* Pad [a, b] by pad times its length; a constant range gets +-10 % of its value (+-1 at 0).
+ * The result stays finite: data near +-DBL_MAX, or spanning more than DBL_MAX, is not
+ * padded beyond the largest double (to_px works on halves, so x1 - x0 may overflow). */
 static void widen(double *a, double *b, double pad)
 {
-    if (*b - *a <= 1e-300 + 1e-12 * fmax(fabs(*a), fabs(*b))) {
-        double d = *a != 0 ? 0.1 * fabs(*a) : 1;
-        *a -= d;
-        *b += d;
-        return;
-    }
-    double d = pad * (*b - *a);
-    *a -= d;
-    *b += d;
+    double len = 0.5 * *b - 0.5 * *a; /* half the length: finite for any finite a, b */
+    double d = len <= 0.5e-300 + 0.5e-12 * fmax(fabs(*a), fabs(*b))
+                   ? (*a != 0 ? 0.1 * fabs(*a) : 1)
+                   : 2 * pad * len;
+    double lo = *a - d, hi = *b + d;
+    *a = isfinite(lo) ? lo : -DBL_MAX;
+    *b = isfinite(hi) ? hi : DBL_MAX;
+    if (!(*b > *a)) *a = nextafter(*a, -DBL_MAX), *b = nextafter(*b, DBL_MAX);
 }
 
 static void to_px(const bl_plot_axes *ax, double x, double y, double *px, double *py)
 {
-    *px = ax->left + (x - ax->x0) / (ax->x1 - ax->x0) * (ax->right - ax->left);
-    *py = ax->bottom - (y - ax->y0) / (ax->y1 - ax->y0) * (ax->bottom - ax->top);
+    /* halves: (x1 - x0) may exceed DBL_MAX for data spanning the whole double range */
+    double fx = (0.5 * x - 0.5 * ax->x0) / (0.5 * ax->x1 - 0.5 * ax->x0);
+    double fy = (0.5 * y - 0.5 * ax->y0) / (0.5 * ax->y1 - 0.5 * ax->y0);
+    *px = ax->left + fx * (ax->right - ax->left);
+    *py = ax->bottom - fy * (ax->bottom - ax->top);
 }
 
 /* Liang-Barsky: clip segment (a -> b) to the rectangle; 0 if outside. */
@@ -147,6 +153,7 @@ static void draw_series(bl_image *img, const bl_plot_axes *ax, const bl_series *
         int m = 0;
         double lx = NAN, ly = NAN;  /* last pixel point emitted */
         for (int k = 0; k + 1 < s[i].n || (s[i].n == 1 && k == 0); k++) {
+            if ((k & 65535) == 65535 && bl_draw_interrupted(img->ctx)) break;
             double x0, y0, x1, y1;
             int kb = s[i].n == 1 ? 0 : k + 1;
             if (!isfinite(s[i].x[k]) || !isfinite(s[i].y[k]) || !isfinite(s[i].x[kb]) ||
@@ -165,7 +172,7 @@ static void draw_series(bl_image *img, const bl_plot_axes *ax, const bl_series *
         }
         if (m) bl_draw_polyline(img, xy, m, w, col, 1.0, s[i].dashed ? 4 * w : 0);
         if (s[i].markers)
-            for (int k = 0; k < s[i].n; k++) {
+            for (int k = 0; k < s[i].n && !bl_draw_interrupted(img->ctx); k++) {
                 double px, py;
                 if (!isfinite(s[i].x[k]) || !isfinite(s[i].y[k])) continue;
                 to_px(ax, s[i].x[k], s[i].y[k], &px, &py);
@@ -324,8 +331,14 @@ int bl_plot_render(bl_ctx *ctx, const bl_plot_opts *o, const bl_series *s, int n
     layout_axes(o, s, ns, ts, &ax);
     draw_axes(img, &ax, ts, o->grid);
     draw_series(img, &ax, s, ns, lscale);
-    for (int i = 0; i < o->ninsets; i++) draw_inset(img, &ax, &o->inset[i], s, ns, ts, lscale, o->grid);
+    for (int i = 0; i < o->ninsets && !bl_draw_interrupted(ctx); i++)
+        draw_inset(img, &ax, &o->inset[i], s, ns, ts, lscale, o->grid);
     draw_legend(img, &ax, s, ns, o->legend, ts, lscale);
+    if (bl_draw_interrupted(ctx)) {
+        /* Ctrl-C: the drawing loops returned early (image.h); nothing is handed back */
+        bl_image_free(&img);
+        return bl_ctx_check_interrupt(ctx, "plot");
+    }
     unsigned ink = 0x202020;
     if (o->title) bl_draw_text(img, o->title, 0.5 * (ax.left + ax.right), 1.55 * ts, 1.2 * ts, 1, 0, 0, ink);
     if (o->xlabel)
@@ -357,7 +370,7 @@ static int shared_x(const bl_series *s, int ns)
     return 1;
 }
 
-/* CSV field: quoted when it contains a comma or quote. */
+/* CSV field: quoted when it contains a comma, quote or newline. */
 static void csv_name(FILE *f, const char *s, const char *def)
 {
     if (!s || !*s) s = def;
@@ -373,41 +386,88 @@ static void csv_name(FILE *f, const char *s, const char *def)
     fputc('"', f);
 }
 
-int bl_plot_csv(bl_ctx *ctx, const bl_series *s, int ns, const char *xlabel, const char *path)
+/* The unit at the end of an axis label, "[mm]" of "rail displacement [mm]", or NULL. */
+static const char *label_unit(const char *label, size_t *len)
+{
+    if (!label) return NULL;
+    size_t n = strlen(label);
+    while (n && label[n - 1] == ' ') n--;
+    if (n < 3 || label[n - 1] != ']') return NULL;
+    const char *open = NULL;
+    for (size_t i = n - 1; i-- > 0;)
+        if (label[i] == '[') {
+            open = label + i;
+            break;
+        }
+    if (!open) return NULL;
+    *len = (size_t)(label + n - open);
+    return open;
+}
+
+/* Column name of series i: its label with the y unit appended ("300 modes [mm]") unless it
+ * already names one; an unlabelled series is called by the y label (or "series<i>"). */
+static void series_column(const bl_series *s, int i, const char *ylabel, char *buf, size_t n)
+{
+    size_t ul = 0;
+    const char *unit = label_unit(ylabel, &ul);
+    if (s->label && *s->label) {
+        if (unit && !strchr(s->label, '['))
+            snprintf(buf, n, "%s %.*s", s->label, (int)ul, unit);
+        else
+            snprintf(buf, n, "%s", s->label);
+    } else if (ylabel && *ylabel) {
+        snprintf(buf, n, "%s", ylabel);
+    } else {
+        snprintf(buf, n, "series%d", i + 1);
+    }
+}
+
+int bl_plot_csv(bl_ctx *ctx, const bl_series *s, int ns, const char *xlabel,
+                const char *ylabel, const char *path)
 {
     if (ns < 1) return bl_ctx_error(ctx, BL_EINVAL, "plot csv: no series given");
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
     FILE *f = fopen(tmp, "w");
     if (!f) return bl_ctx_error(ctx, BL_EIO, "cannot write '%s': %s", path, strerror(errno));
-    char def[32];
+    char col[512];
+    int intr = 0;
     if (shared_x(s, ns)) {
         csv_name(f, xlabel, "x");
         for (int i = 0; i < ns; i++) {
-            snprintf(def, sizeof def, "series%d", i + 1);
+            series_column(&s[i], i, ylabel, col, sizeof col);
             fputc(',', f);
-            csv_name(f, s[i].label, def);
+            csv_name(f, col, "y");
         }
         fputc('\n', f);
-        for (int k = 0; k < s[0].n; k++) {
+        for (int k = 0; k < s[0].n && !intr; k++) {
             fprintf(f, "%.10g", s[0].x[k]);
             for (int i = 0; i < ns; i++) fprintf(f, ",%.10g", s[i].y[k]);
             fputc('\n', f);
+            if ((k & 65535) == 65535) intr = bl_draw_interrupted(ctx);
         }
     } else {
         fputs("series,", f);
         csv_name(f, xlabel, "x");
-        fputs(",y\n", f);
-        for (int i = 0; i < ns; i++) {
+        fputc(',', f);
+        csv_name(f, ylabel, "y");
+        fputc('\n', f);
+        for (int i = 0; i < ns && !intr; i++) {
+            char def[32];
             snprintf(def, sizeof def, "series%d", i + 1);
-            for (int k = 0; k < s[i].n; k++) {
+            for (int k = 0; k < s[i].n && !intr; k++) {
                 csv_name(f, s[i].label, def);
                 fprintf(f, ",%.10g,%.10g\n", s[i].x[k], s[i].y[k]);
+                if ((k & 65535) == 65535) intr = bl_draw_interrupted(ctx);
             }
         }
     }
     int bad = ferror(f);
     if (fclose(f) != 0) bad = 1;
+    if (intr) {
+        remove(tmp);
+        return bl_ctx_check_interrupt(ctx, "plot csv");
+    }
     if (bad || rename(tmp, path) != 0) {
         int e = errno;
         remove(tmp);

@@ -62,7 +62,11 @@ int bl_plot_render(bl_ctx *ctx, const bl_plot_opts *o, const bl_series *s, int n
 int bl_plot_png(bl_ctx *ctx, const bl_plot_opts *o, const bl_series *s, int ns,
                 const char *path);
 /* Write the series as CSV (temp name + rename): when all series share the same x values
- * one column per series ("x,<label1>,<label2>..."), otherwise long form "series,x,y". */
-int bl_plot_csv(bl_ctx *ctx, const bl_series *s, int ns, const char *xlabel, const char *path);
+ * one column per series ("<xlabel>,<label1> [unit],<label2> [unit]...", the unit being the
+ * "[...]" at the end of ylabel, appended unless the label names one; an unlabelled series
+ * is headed by ylabel), otherwise the long form "series,<xlabel>,<ylabel>".  xlabel and
+ * ylabel may be NULL ("x", "y").  BL_EINTR (no file) when interrupted. */
+int bl_plot_csv(bl_ctx *ctx, const bl_series *s, int ns, const char *xlabel,
+                const char *ylabel, const char *path);
 
 #endif

@@ -10,8 +10,12 @@
  * lights, two-sided lighting (robust to inverted elements), separate specular so highlights
  * stay white; polygon offset and outlines for the mesh edges; beams and springs as lines.
  * Anti-aliasing by supersampling: the viewport is rendered at aa x the resolution and box
- * filtered down.  Overlays (colour bar, title, annotations, marker) are drawn afterwards on
- * the RGB image with the 2D layer (image.c, font.c, overlay.c).
+ * filtered down.  Overlays (colour bar, title, annotations, marker, and in a band under the
+ * model the axes triad, the scale bar and the caption naming the magnification) are drawn
+ * afterwards on the RGB image with the 2D layer (image.c, font.c, overlay.c).  Part
+ * outlines are bold lines along the scene's outline edges (scene.c), depth-tested against
+ * the faces (which are pushed back by the polygon offset like the mesh edges).  The
+ * interrupt flag (Ctrl-C) is polled between the stages and in the long loops.
  */
 #include <GL/gl.h>
 #include <GL/osmesa.h>
@@ -46,6 +50,14 @@ void bl_render_opts_default(bl_render_opts *o)
     o->beams = 1;
     o->springs = 1;
     o->colorbar = 1;
+    o->show_scale = 1;
+}
+
+void bl_render_caption(const bl_render_opts *o, char *buf, size_t n)
+{
+    if (o->caption) snprintf(buf, n, "%s", o->caption);
+    else if (o->disp && o->show_scale) snprintf(buf, n, "deformation \xc3\x97%.3g", o->scale);
+    else if (n) buf[0] = 0;
 }
 
 int bl_renderer_new(bl_ctx *ctx, bl_renderer **out)
@@ -198,6 +210,7 @@ static float tex_of(const bl_render_opts *o, const frame *fr, int node, int cell
 static void face_normals(const bl_scene *s, frame *fr)
 {
     for (int f = 0; f < s->nfaces; f++) {
+        if ((f & 4095) == 4095 && bl_draw_interrupted(s->ctx)) return;
         const int *q = s->face + 4 * f;
         const float *a = fr->p + 3 * q[0], *b = fr->p + 3 * q[1], *c = fr->p + 3 * q[2],
                     *d = fr->p + 3 * q[3];
@@ -217,6 +230,7 @@ static void fill_vertices(const bl_scene *s, const bl_render_opts *o, frame *fr)
 {
     const float cosf_feat = 0.766f; /* cos 40 deg */
     for (int f = 0; f < s->nfaces; f++) {
+        if ((f & 4095) == 4095 && bl_draw_interrupted(s->ctx)) return;
         const float *nf = fr->fn + 3 * f;
         for (int i = 0; i < 4; i++) {
             int node = s->face[4 * f + i];
@@ -427,10 +441,24 @@ static void gl_lines(const bl_scene *s, const bl_render_opts *o, const frame *fr
     }
 }
 
+/* Part outlines: bold dark lines over the faces (which the polygon offset pushed back). */
+static void gl_outlines(const int *edges, int n, const frame *fr, int ss)
+{
+    if (n <= 0) return;
+    glLineWidth((GLfloat)(2.5 * ss));
+    glColor3f(0.05f, 0.05f, 0.07f);
+    glBegin(GL_LINES);
+    for (int e = 0; e < n; e++) {
+        glVertex3fv(fr->p + 3 * edges[2 * e]);
+        glVertex3fv(fr->p + 3 * edges[2 * e + 1]);
+    }
+    glEnd();
+}
+
 /* Box-filter the ss x ss supersampled RGBA buffer (bottom-up) into the image viewport. */
 static void downsample(const bl_renderer *r, bl_image *img, const bl_view *v, int ss)
 {
-    for (int y = 0; y < v->vh; y++)
+    for (int y = 0; y < v->vh && !bl_draw_interrupted(r->ctx); y++)
         for (int x = 0; x < v->vw; x++) {
             unsigned sum[3] = {0, 0, 0};
             for (int j = 0; j < ss; j++) {
@@ -452,6 +480,8 @@ typedef struct layout {
     double ts;                 /* base text size [px] */
     int vx, vy, vw, vh;        /* 3D viewport */
     int cbx, cby, cbw, cbh;    /* colour bar region */
+    int by, bh;                /* band under the viewport (triad, scale bar, caption); 0 none */
+    char caption[192];
 } layout;
 
 static void make_layout(const bl_render_opts *o, layout *L)
@@ -460,18 +490,123 @@ static void make_layout(const bl_render_opts *o, layout *L)
     L->ts = fmin(fmax(H / 38.0, 10.0), 40.0);
     int top = o->title ? (int)(2.2 * L->ts) : 0;
     int right = o->field && o->colorbar ? (int)fmin(8.5 * L->ts, 0.35 * W) : 0;
+    bl_render_caption(o, L->caption, sizeof L->caption);
+    int tools = o->triad || o->scalebar;
+    L->bh = 0;
+    if (H >= 160 && (tools || L->caption[0])) L->bh = (int)((tools ? 4.2 : 1.8) * L->ts);
     L->vx = 0;
     L->vy = top;
     L->vw = W - right;
-    L->vh = H - top;
+    L->vh = H - top - L->bh;
+    L->by = L->vy + L->vh;
     L->cbx = W - right;
     L->cby = top + (int)(0.5 * L->ts);
     L->cbw = right;
     L->cbh = H - top - (int)(1.5 * L->ts);
 }
 
+static void set_box(int b[4], double x0, double y0, double x1, double y1)
+{
+    b[0] = (int)floor(x0), b[1] = (int)floor(y0), b[2] = (int)ceil(x1), b[3] = (int)ceil(y1);
+}
+
+/* Axes triad in the square (x, y, size): the world axes as the camera sees them, x red,
+ * y green, z blue, drawn back to front; an axis pointing at the viewer shrinks to a dot. */
+static void draw_triad(bl_image *img, const bl_view *v, double x, double y, double size,
+                       double ts)
+{
+    static const unsigned col[3] = {0xd62728, 0x2ca02c, 0x1f77b4};
+    static const char *const name[3] = {"x", "y", "z"};
+    double cx = x + 0.45 * size, cy = y + 0.55 * size, len = 0.36 * size;
+    int order[3] = {0, 1, 2};
+    for (int i = 0; i < 3; i++) /* farthest first: largest component along the view */
+        for (int j = i + 1; j < 3; j++)
+            if (v->f[order[j]] > v->f[order[i]]) {
+                int t = order[i];
+                order[i] = order[j];
+                order[j] = t;
+            }
+    for (int i = 0; i < 3; i++) {
+        int k = order[i];
+        double dx = v->r[k] * len, dy = -v->u[k] * len, l = hypot(dx, dy);
+        double ex = cx + dx, ey = cy + dy, w = fmax(2, 0.16 * ts);
+        bl_draw_line(img, cx, cy, ex, ey, w, col[k]);
+        if (l > 0.25 * ts) {
+            double ux = dx / l, uy = dy / l, hs = 0.45 * ts;
+            double tri[6] = {ex + ux * hs, ey + uy * hs, ex - uy * 0.4 * hs, ey + ux * 0.4 * hs,
+                             ex + uy * 0.4 * hs, ey - ux * 0.4 * hs};
+            bl_draw_polygon(img, tri, 3, col[k], 1.0);
+        }
+        double lx = l > 1e-9 ? cx + dx * (1 + 0.9 * ts / l) : cx + 0.6 * ts;
+        double ly = l > 1e-9 ? cy + dy * (1 + 0.9 * ts / l) : cy - 0.6 * ts;
+        bl_draw_text(img, name[k], lx, ly, ts, 1, 1, 0, col[k]);
+    }
+}
+
+/* The largest 1, 2 or 5 x 10^k not above x. */
+static double nice_floor(double x)
+{
+    double e = pow(10, floor(log10(x))), f = x / e;
+    return (f >= 5 ? 5 : f >= 2 ? 2 : 1) * e;
+}
+
+static void length_label(double m, char *buf, size_t n)
+{
+    if (m >= 0.1) snprintf(buf, n, "%g m", m);
+    else if (m >= 1e-4) snprintf(buf, n, "%g mm", m * 1e3);
+    else snprintf(buf, n, "%.3g m", m);
+}
+
+/* Scale bar at (x, y) (left end of the bar): a nice length of at most maxw pixels in the
+ * screen plane of an orthographic view.  Returns its length [m] (0: none drawn). */
+static double draw_scalebar(bl_image *img, const bl_view *v, double x, double y, double maxw,
+                            double ts, int box[4])
+{
+    if (v->perspective || v->vw <= 0 || !(v->hw > 0)) return 0;
+    double ppm = v->vw / (2 * v->hw); /* pixels per metre */
+    double m = nice_floor(maxw / ppm), w = m * ppm;
+    unsigned ink = 0x202020;
+    double lw = fmax(2, 0.16 * ts);
+    bl_draw_line(img, x, y, x + w, y, lw, ink);
+    bl_draw_line(img, x, y - 0.35 * ts, x, y + 0.35 * ts, fmax(1, 0.09 * ts), ink);
+    bl_draw_line(img, x + w, y - 0.35 * ts, x + w, y + 0.35 * ts, fmax(1, 0.09 * ts), ink);
+    char lab[32];
+    length_label(m, lab, sizeof lab);
+    bl_draw_text(img, lab, x + 0.5 * w, y - 0.6 * ts, 0.9 * ts, 1, 0, 0, ink);
+    set_box(box, x - 1, y - 1.4 * ts, x + w + 1, y + 0.4 * ts);
+    return m;
+}
+
+/* The band under the model: triad, scale bar, caption. */
+static void draw_band(bl_image *img, const bl_render_opts *o, const layout *L,
+                      const bl_view *v, bl_render_info *info)
+{
+    if (L->bh <= 0) return;
+    double ts = L->ts, x = L->vx + 0.4 * ts, y = L->by;
+    if (o->triad) {
+        double size = L->bh;
+        draw_triad(img, v, x, y, size, ts);
+        set_box(info->triad_box, x, y, x + size, y + size);
+        x += size + 0.4 * ts;
+    }
+    if (o->scalebar) {
+        double maxw = fmin(9 * ts, 0.3 * L->vw);
+        info->scalebar_m = draw_scalebar(img, v, x + 0.3 * ts, y + 0.64 * L->bh, maxw, ts,
+                                         info->scalebar_box);
+        if (info->scalebar_m > 0) x = info->scalebar_box[2] + 1.2 * ts;
+    }
+    if (L->caption[0]) {
+        double base = y + 0.5 * L->bh + 0.35 * ts;
+        double w = bl_draw_text(img, L->caption, x, base, ts, 0, 0, 0, 0x101010);
+        snprintf(info->caption, sizeof info->caption, "%s", L->caption);
+        info->caption_at[0] = x, info->caption_at[1] = base, info->caption_at[2] = ts;
+        info->caption_at[3] = 0;
+        set_box(info->caption_box, x - 1, base - 0.8 * ts, x + w + 1, base + 0.3 * ts);
+    }
+}
+
 static void draw_overlays(bl_image *img, const bl_render_opts *o, const layout *L,
-                          const bl_view *v, const frame *fr)
+                          const bl_view *v, const frame *fr, bl_render_info *info)
 {
     if (o->title)
         bl_draw_text(img, o->title, 0.5 * o->width, 1.45 * L->ts, 1.3 * L->ts, 1, 0, 0, 0x101010);
@@ -503,7 +638,12 @@ static void draw_overlays(bl_image *img, const bl_render_opts *o, const layout *
         else
             bl_draw_colorbar(img, L->cbx, L->cby, L->cbw, L->cbh, o->colormap, fr->lo, fr->hi,
                              cap, L->ts);
+        snprintf(info->bar_caption, sizeof info->bar_caption, "%s", cap);
+        bl_colorbar_caption_at(L->cbx, L->cby, L->cbw, cap, L->ts, o->ncat > 0,
+                               info->bar_caption_at);
+        set_box(info->bar_box, L->cbx, L->cby, L->cbx + L->cbw, L->cby + L->cbh);
     }
+    draw_band(img, o, L, v, info);
 }
 
 static int draw_gl(bl_renderer *r, const bl_scene *s, const bl_render_opts *o, const frame *fr,
@@ -516,6 +656,17 @@ static int draw_gl(bl_renderer *r, const bl_scene *s, const bl_render_opts *o, c
     if (o->field) gl_colormap_texture(o->colormap, o->ncat);
     gl_faces(s, o, fr, ss);
     gl_lines(s, o, fr, ss, stub);
+    if (o->outlines) {
+        int *tmp = NULL, n = s->noutl;
+        const int *edges = s->outl;
+        if (n < 0) {
+            st = bl_scene_outline_edges(s, &tmp, &n);
+            if (st) return st;
+            edges = tmp;
+        }
+        gl_outlines(edges, n, fr, ss);
+        bl_free(r->ctx, tmp);
+    }
     glFinish();
     GLenum e = glGetError();
     if (e != GL_NO_ERROR)
@@ -523,17 +674,35 @@ static int draw_gl(bl_renderer *r, const bl_scene *s, const bl_render_opts *o, c
     return BL_OK;
 }
 
-int bl_render_frame(bl_renderer *r, const bl_scene *s, const bl_render_opts *o,
-                    bl_image **out, bl_view *view, double range[2])
+static void info_clear(bl_render_info *info)
+{
+    memset(info, 0, sizeof *info);
+    for (int k = 0; k < 4; k++)
+        info->caption_box[k] = info->bar_box[k] = info->triad_box[k] = info->scalebar_box[k] = -1;
+}
+
+/* Stage check: 0, or BL_EINTR with the message when the user pressed Ctrl-C. */
+static int interrupted(bl_ctx *ctx)
+{
+    return bl_draw_interrupted(ctx) ? bl_ctx_check_interrupt(ctx, "rendering") : BL_OK;
+}
+
+int bl_render_frame_info(bl_renderer *r, const bl_scene *s, const bl_render_opts *o,
+                         bl_image **out, bl_view *view, bl_render_info *info_out)
 {
     *out = NULL;
     bl_ctx *ctx = r->ctx;
-    int st = check_opts(ctx, s, o);
+    bl_render_info info;
+    info_clear(&info);
+    int st = interrupted(ctx);
+    if (!st) st = check_opts(ctx, s, o);
     if (st) return st;
     double frame_box[6], scene_box[6];
-    st = bl_scene_bbox(s, o->disp, o->scale, -1, frame_box);
+    st = bl_scene_bbox(s, o->disp, o->scale, -1, scene_box);
     if (st) return st;
-    memcpy(scene_box, frame_box, sizeof scene_box);
+    if (o->camera.frame_all) memcpy(frame_box, scene_box, sizeof frame_box);
+    else if ((st = bl_scene_bbox_flexible(s, o->disp, o->scale, frame_box))) return st;
+    memcpy(info.frame, o->camera.has_box ? o->camera.box : frame_box, sizeof info.frame);
     layout L;
     make_layout(o, &L);
     int ss = o->aa > 0 ? o->aa : 2;
@@ -544,20 +713,36 @@ int bl_render_frame(bl_renderer *r, const bl_scene *s, const bl_render_opts *o,
     frame fr;
     st = frame_prepare(ctx, s, o, &fr);
     bl_image *img = NULL;
+    if (!st) st = interrupted(ctx);
     if (!st) st = bl_image_new(ctx, o->width, o->height, o->background, &img);
     double diag = sqrt(pow(scene_box[3] - scene_box[0], 2) + pow(scene_box[4] - scene_box[1], 2) +
                        pow(scene_box[5] - scene_box[2], 2));
     if (!st) st = draw_gl(r, s, o, &fr, &v, ss, 0.03 * diag);
+    if (!st) st = interrupted(ctx);
     if (!st) {
         downsample(r, img, &v, ss);
-        draw_overlays(img, o, &L, &v, &fr);
+        draw_overlays(img, o, &L, &v, &fr, &info);
+        st = interrupted(ctx);
+    }
+    if (!st) {
         if (view) *view = v;
-        if (range) range[0] = fr.lo, range[1] = fr.hi;
+        info.range[0] = fr.lo, info.range[1] = fr.hi;
+        set_box(info.viewport, L.vx, L.vy, L.vx + L.vw, L.vy + L.vh);
+        if (info_out) *info_out = info;
         *out = img;
     } else {
         bl_image_free(&img);
     }
     frame_free(ctx, &fr);
+    return st;
+}
+
+int bl_render_frame(bl_renderer *r, const bl_scene *s, const bl_render_opts *o,
+                    bl_image **out, bl_view *view, double range[2])
+{
+    bl_render_info info;
+    int st = bl_render_frame_info(r, s, o, out, view, &info);
+    if (!st && range) range[0] = info.range[0], range[1] = info.range[1];
     return st;
 }
 

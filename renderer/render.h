@@ -19,6 +19,8 @@
 #ifndef BL_RENDER_H
 #define BL_RENDER_H
 
+#include <stddef.h>
+
 #include "ctx.h"
 #include "image.h"
 
@@ -56,6 +58,21 @@ void bl_scene_face(const bl_scene *s, int i, int nodes[4], int *cell);
  * node belongs to the part. */
 int bl_scene_bbox(const bl_scene *s, const double *disp, double scale, int part,
                   double box[6]);
+/* Bounding box of the "flexible part" of the scene, what the default camera frames: the
+ * core is the solid (nodes of exterior faces) if there is one, else the springs (a beam
+ * track on discrete supports), else everything; the box is the core's, grown by every
+ * other drawn node whose undeformed (x, y) lies within the core's undeformed x-y extent
+ * (rails and sleepers on the solid are in, rigid rail ends running on along x are out).
+ * Displaced by scale*disp like bl_scene_bbox.  BL_EINVAL for an empty scene. */
+int bl_scene_bbox_flexible(const bl_scene *s, const double *disp, double scale,
+                           double box[6]);
+/* Outline edges: exterior-face edges between faces of different parts, at a crease
+ * sharper than 30 degrees (undeformed geometry), or not shared by exactly two faces.
+ * bl_scene_build_outlines finds them once and keeps them in the scene (a frame with
+ * outlines on finds them itself when they were not built: build once for a sequence);
+ * bl_scene_noutlines returns their number (building them if needed; -1 on failure). */
+int bl_scene_build_outlines(bl_scene *s);
+int bl_scene_noutlines(bl_scene *s);
 /* Scene of a model: its HEX8 elements, beams and springs; cell id = element index,
  * part = element part. */
 int bl_scene_from_model(bl_ctx *ctx, const struct bl_model *m, bl_scene **out);
@@ -72,7 +89,9 @@ typedef struct bl_camera {
     double up[3];        /* BL_CAM_FREE: up vector (0,0,0 -> +z) */
     double fov_deg;      /* perspective: vertical field of view [deg] (0 -> 30) */
     double zoom;         /* magnification (0 -> 1): > 1 frames a smaller region */
-    int has_box;         /* frame box[] instead of the whole (deformed) model */
+    int has_box;         /* frame box[] instead of the default framing */
+    int frame_all;       /* default framing: 0 the flexible part (bl_scene_bbox_flexible),
+                            1 everything drawn */
     double box[6];       /* xmin ymin zmin xmax ymax zmax [m] */
     double follow_x;     /* BL_CAM_FOLLOW: wheel position along x [m] */
     double follow_span;  /* BL_CAM_FOLLOW: length of track framed [m] (0 -> 6) */
@@ -136,11 +155,36 @@ typedef struct bl_render_opts {
     int has_marker;              /* wheel-position marker */
     double marker[3];            /* its point [m] (displacement not applied) */
     const char *marker_label;    /* e.g. "wheel" */
+    int outlines;                /* part outlines: bold lines along part boundaries and
+                                    creases of the solid (bl_scene_noutlines) */
+    int triad;                   /* axes triad (x, y, z as seen) at the bottom left */
+    int scalebar;                /* scale bar of a nice length (orthographic views) */
+    const char *caption;         /* caption line at the bottom; NULL: with disp and
+                                    show_scale, "deformation x<scale>" */
+    int show_scale;              /* with disp: name the magnification in the caption */
 } bl_render_opts;
 
-/* Defaults: 1280 x 720, aa 2, white, iso camera, viridis, lighting, edges, beams, springs,
- * colour bar. */
+/* Defaults: 1280 x 720, aa 2, white, iso camera framing the flexible part, viridis,
+ * lighting, edges, beams, springs, colour bar; no outlines, triad or scale bar (the Lua
+ * binding turns them on), show_scale on. */
 void bl_render_opts_default(bl_render_opts *o);
+
+/* Where the overlays of a frame landed (for content checks): rectangles in image pixels
+ * {x0, y0, x1, y1} (all -1 when not drawn) and the texts drawn there. */
+typedef struct bl_render_info {
+    double range[2];             /* colour range used */
+    double frame[6];             /* the box the camera framed [m] */
+    char caption[192];           /* caption text ("" none) */
+    int caption_box[4];
+    double caption_at[4];        /* where bl_draw_text drew it: x, y, size, halign */
+    char bar_caption[256];       /* colour-bar / legend caption, "label [units]" */
+    int bar_box[4];              /* the colour bar's (legend's) region */
+    double bar_caption_at[4];    /* x, y, size, halign of its caption */
+    int triad_box[4];
+    double scalebar_m;           /* scale-bar length [m] (0: none) */
+    int scalebar_box[4];
+    int viewport[4];             /* the 3D viewport x0, y0, x1, y1 */
+} bl_render_info;
 
 /* ---- renderer --------------------------------------------------------------------- */
 
@@ -155,6 +199,14 @@ void bl_renderer_free(bl_renderer **r);
  * NULL it receives the colour range used. */
 int bl_render_frame(bl_renderer *r, const bl_scene *s, const bl_render_opts *o,
                     bl_image **out, bl_view *view, double range[2]);
+/* bl_render_frame that also reports where the overlays went (info may be NULL).  Returns
+ * BL_EINTR ("interrupted by user during rendering") when the context's interrupt flag is
+ * set before or during the frame (polled between stages and in the long loops). */
+int bl_render_frame_info(bl_renderer *r, const bl_scene *s, const bl_render_opts *o,
+                         bl_image **out, bl_view *view, bl_render_info *info);
+/* The caption bl_render_frame draws for these options (o->caption, or the magnification
+ * "deformation x300" when o->disp and o->show_scale; "" none). */
+void bl_render_caption(const bl_render_opts *o, char *buf, size_t n);
 /* The colour range bl_render_frame would use for these options (the drawn field values'
  * min..max, or the fixed range), without rendering; {0, 1} without a field. */
 void bl_render_field_range(const bl_scene *s, const bl_render_opts *o, double range[2]);
@@ -174,6 +226,10 @@ void bl_draw_category_legend(bl_image *img, int x, int y, int w, int h, int ncat
 int bl_nice_ticks(double lo, double hi, int target, double *ticks, int max, double *step);
 /* Format a tick value with as many decimals as the step needs ("0.25", "1.5e-03"). */
 void bl_tick_format(double v, double step, char *buf, int n);
+/* Where the colour bar (or the category legend) in the rectangle (x, y, w, h) draws its
+ * caption: at[0..3] = x, baseline y, text size, halign for bl_draw_text (valign 0). */
+void bl_colorbar_caption_at(int x, int y, int w, const char *caption, double text_size,
+                            int legend, double at[4]);
 /* Vertical colour bar in the rectangle (x, y, w, h) for bar and labels: gradient of map
  * over [vmin, vmax] (top = vmax), ticks, labels and the caption above it. */
 void bl_draw_colorbar(bl_image *img, int x, int y, int w, int h, int map, double vmin,

@@ -7,7 +7,14 @@
  * table (linear probing, power-of-two size >= 2x the number of faces), so the extraction
  * is O(number of hexes).  A face of a degenerate hex (collapsed nodes) with fewer than
  * three distinct nodes is dropped.
+ *
+ * Outlines (on request) use a second table keyed by the sorted node pair of every
+ * exterior-face edge: an edge seen by two faces of one part that meet at less than 30
+ * degrees is inside a smooth surface and not drawn; part boundaries, creases and edges not
+ * shared by exactly two faces are.  The default framing box (bl_scene_bbox_flexible) is
+ * documented in render.h and docs/theory/render.md section 4.
  */
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -64,7 +71,11 @@ static hslot *count_faces(bl_ctx *ctx, int nhex, const int *hex, size_t *mask_ou
     if (!t) return NULL;
     for (size_t i = 0; i < cap; i++) t[i].key[0] = -1;
     size_t mask = cap - 1;
-    for (int e = 0; e < nhex; e++)
+    for (int e = 0; e < nhex; e++) {
+        if ((e & 4095) == 4095 && bl_draw_interrupted(ctx)) {
+            bl_free(ctx, t);
+            return NULL;
+        }
         for (int f = 0; f < 6; f++) {
             int k[4];
             for (int i = 0; i < 4; i++) k[i] = hex[8 * e + hex_faces[f][i]];
@@ -79,6 +90,7 @@ static hslot *count_faces(bl_ctx *ctx, int nhex, const int *hex, size_t *mask_ou
             }
             t[h].count++;
         }
+    }
     *mask_out = mask;
     return t;
 }
@@ -100,6 +112,7 @@ static int extract_faces(bl_scene *s, int nhex, const int *hex, const int *hex_c
 {
     size_t mask;
     hslot *t = count_faces(s->ctx, nhex, hex, &mask);
+    if (!t && bl_draw_interrupted(s->ctx)) return bl_ctx_check_interrupt(s->ctx, "rendering");
     if (!t) return BL_ENOMEM;
     unsigned char *ext = bl_calloc(s->ctx, (size_t)6 * (size_t)nhex + 1, 1);
     if (!ext) {
@@ -164,6 +177,7 @@ int bl_scene_new(bl_ctx *ctx, int nnodes, const double *x, int nhex, const int *
     bl_scene *s = bl_calloc(ctx, 1, sizeof *s);
     if (!s) return BL_ENOMEM;
     s->ctx = ctx;
+    s->noutl = -1;
     s->nnodes = nnodes;
     s->ncells = ncells > 0 ? ncells : nhex;
     s->x = bl_malloc(ctx, (size_t)3 * (size_t)nnodes * sizeof *s->x + 1);
@@ -230,6 +244,7 @@ void bl_scene_free(bl_scene **sp)
     bl_free(ctx, s->face_part);
     bl_free(ctx, s->adj_start);
     bl_free(ctx, s->adj);
+    bl_free(ctx, s->outl);
     for (int k = 0; k < 2; k++) {
         bl_free(ctx, s->lines[k].conn);
         bl_free(ctx, s->lines[k].cell);
@@ -294,4 +309,149 @@ int bl_scene_bbox(const bl_scene *s, const double *disp, double scale, int part,
         return bl_ctx_error(s->ctx, BL_EINVAL, part < 0 ? "scene: nothing to draw (no hex, "
                             "beam or spring)" : "scene: part %d has no drawn element", part);
     return BL_OK;
+}
+
+/* ---- default framing ------------------------------------------------------------------ */
+
+int bl_scene_bbox_flexible(const bl_scene *s, const double *disp, double scale, double box[6])
+{
+    /* core: the solid's nodes, else the springs' (first node: ground springs), else all */
+    unsigned char *core = bl_calloc(s->ctx, (size_t)s->nnodes + 1, 1);
+    if (!core) return BL_ENOMEM;
+    int ncore = 0;
+    for (int i = 0; i < 4 * s->nfaces; i++) ncore += !core[s->face[i]], core[s->face[i]] = 1;
+    const bl_lines *sp = &s->lines[BL_LINE_SPRING];
+    if (!ncore)
+        for (int l = 0; l < sp->n; l++)
+            for (int i = 0; i < 2; i++) {
+                int n = sp->conn[2 * l + i];
+                if (n >= 0 && !core[n]) core[n] = 1, ncore++;
+            }
+    if (!ncore) {
+        bl_free(s->ctx, core);
+        return bl_scene_bbox(s, disp, scale, -1, box);
+    }
+    double ext[4] = {1e300, 1e300, -1e300, -1e300}; /* undeformed x-y extent of the core */
+    for (int k = 0; k < 3; k++) box[k] = 1e300, box[k + 3] = -1e300;
+    for (int n = 0; n < s->nnodes; n++)
+        if (core[n]) {
+            ext[0] = fmin(ext[0], s->x[3 * n]), ext[2] = fmax(ext[2], s->x[3 * n]);
+            ext[1] = fmin(ext[1], s->x[3 * n + 1]), ext[3] = fmax(ext[3], s->x[3 * n + 1]);
+            grow_box(box, s->x, disp, scale, n);
+        }
+    /* a tolerance of 1e-9 of the extent: nodes on its border (rail ends at x = 0) count */
+    double tol = 1e-9 * (fabs(ext[2] - ext[0]) + fabs(ext[3] - ext[1])) + 1e-12;
+    for (int n = 0; n < s->nnodes; n++) {
+        if (core[n] || !s->used[n]) continue;
+        double x = s->x[3 * n], y = s->x[3 * n + 1];
+        if (x >= ext[0] - tol && x <= ext[2] + tol && y >= ext[1] - tol && y <= ext[3] + tol)
+            grow_box(box, s->x, disp, scale, n);
+    }
+    bl_free(s->ctx, core);
+    return BL_OK;
+}
+
+/* ---- outlines ----------------------------------------------------------------------- */
+
+typedef struct eslot {
+    int a, b;     /* a < b; a == -1 empty */
+    int f1, f2;   /* first two faces (f2 -1) */
+    int count;
+} eslot;
+
+static uint64_t edge_hash(int a, int b)
+{
+    uint64_t h = ((uint64_t)(uint32_t)a << 32 | (uint32_t)b) * 0x9E3779B97F4A7C15ull;
+    return h ^ (h >> 31);
+}
+
+static void face_unit_normal(const bl_scene *s, int f, double n[3])
+{
+    const int *q = s->face + 4 * f;
+    double d1[3], d2[3];
+    for (int k = 0; k < 3; k++) {
+        d1[k] = s->x[3 * q[2] + k] - s->x[3 * q[0] + k];
+        d2[k] = s->x[3 * q[3] + k] - s->x[3 * q[1] + k];
+    }
+    n[0] = d1[1] * d2[2] - d1[2] * d2[1];
+    n[1] = d1[2] * d2[0] - d1[0] * d2[2];
+    n[2] = d1[0] * d2[1] - d1[1] * d2[0];
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (l > 0)
+        for (int k = 0; k < 3; k++) n[k] /= l;
+}
+
+static int edge_drawn(const bl_scene *s, const eslot *e)
+{
+    if (e->count != 2) return 1;
+    if (s->face_part[e->f1] != s->face_part[e->f2]) return 1;
+    double n1[3], n2[3];
+    face_unit_normal(s, e->f1, n1);
+    face_unit_normal(s, e->f2, n2);
+    return n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2] < 0.866; /* cos 30 deg */
+}
+
+int bl_scene_outline_edges(const bl_scene *s, int **edges, int *nout)
+{
+    *edges = NULL;
+    *nout = 0;
+    size_t cap = 16;
+    while (cap < 8 * (size_t)s->nfaces) cap <<= 1;
+    eslot *t = bl_malloc(s->ctx, cap * sizeof *t);
+    int *out = bl_malloc(s->ctx, (size_t)8 * (size_t)s->nfaces * sizeof *out + 1);
+    if (!t || !out) {
+        bl_free(s->ctx, t);
+        bl_free(s->ctx, out);
+        return BL_ENOMEM;
+    }
+    size_t mask = cap - 1;
+    for (size_t i = 0; i < cap; i++) t[i].a = -1;
+    /* pass 1: count the faces of every edge; pass 2: emit in face order (deterministic) */
+    for (int pass = 0; pass < 2; pass++)
+        for (int f = 0; f < s->nfaces; f++) {
+            if ((f & 4095) == 4095 && bl_draw_interrupted(s->ctx)) {
+                bl_free(s->ctx, t);
+                bl_free(s->ctx, out);
+                return bl_ctx_check_interrupt(s->ctx, "rendering");
+            }
+            for (int i = 0; i < 4; i++) {
+                int a = s->face[4 * f + i], b = s->face[4 * f + (i + 1) % 4];
+                if (a == b) continue;
+                if (a > b) {
+                    int tmp = a;
+                    a = b;
+                    b = tmp;
+                }
+                size_t h = edge_hash(a, b) & mask;
+                while (t[h].a != -1 && !(t[h].a == a && t[h].b == b)) h = (h + 1) & mask;
+                eslot *e = &t[h];
+                if (pass == 0) {
+                    if (e->a == -1) e->a = a, e->b = b, e->f1 = f, e->f2 = -1, e->count = 0;
+                    else if (e->count == 1) e->f2 = f;
+                    e->count++;
+                } else if (e->count > 0) {
+                    if (edge_drawn(s, e)) out[2 * *nout] = a, out[2 * *nout + 1] = b, (*nout)++;
+                    e->count = 0; /* emitted (or rejected) once */
+                }
+            }
+        }
+    bl_free(s->ctx, t);
+    *edges = out;
+    return BL_OK;
+}
+
+int bl_scene_build_outlines(bl_scene *s)
+{
+    if (s->noutl >= 0) return BL_OK;
+    int *e, n;
+    int st = bl_scene_outline_edges(s, &e, &n);
+    if (st) return st;
+    s->outl = e;
+    s->noutl = n;
+    return BL_OK;
+}
+
+int bl_scene_noutlines(bl_scene *s)
+{
+    return bl_scene_build_outlines(s) ? -1 : s->noutl;
 }

@@ -24,6 +24,12 @@ struct bl_scene {
     int *face_cell, *face_part;
     int *adj_start, *adj;    /* node -> faces CSR */
     bl_lines lines[2];       /* BL_LINE_BEAM, BL_LINE_SPRING */
+    int noutl;               /* outline edges (bl_scene_build_outlines), -1 not built */
+    int *outl;               /* 2*noutl node indices */
 };
+
+/* Outline edges of the scene (see bl_scene_noutlines) into a new array *edges (2*n node
+ * indices, bl_free on s->ctx) without caching them.  BL_ENOMEM / BL_EINTR. */
+int bl_scene_outline_edges(const bl_scene *s, int **edges, int *n);
 
 #endif

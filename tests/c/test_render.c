@@ -250,6 +250,7 @@ static void test_deformed(bl_ctx *ctx, bl_renderer *r)
     o.width = 400, o.height = 160;
     o.camera.preset = BL_CAM_SIDE;
     o.camera.has_box = 1;  /* same framing for both images */
+    o.show_scale = 0;      /* and no caption band naming the magnification in one only */
     double bx[6] = {0, 0, -0.6, 10, 1, 1};
     memcpy(o.camera.box, bx, sizeof bx);
     bl_image *a = NULL, *b = NULL;

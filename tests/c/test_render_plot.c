@@ -3,12 +3,19 @@
  * (a straight line y = 2x + 1 and a sine, sampled at known data points), the axes frame
  * and tick marks are drawn, the legend appears only in its corner (image with and without
  * the legend differ only there), an inset shows the zoom range and outlines it on the main
- * axes, CSV export round-trips (shared-x wide form and long form), bad input is reported.
+ * axes, CSV export round-trips (shared-x wide form and long form, the y unit kept in the
+ * column names), bad input is reported.  Degenerate data (constant, single point, zero
+ * range, huge and tiny ranges, large offsets, the dashed zig-zag of issue 13 that hung)
+ * with every series and plot option must finish (a watchdog timer sets the interrupt flag,
+ * which turns a hang into a reported failure), and a plot interrupted half way (Ctrl-C:
+ * the context's interrupt flag set from a signal handler) returns BL_EINTR promptly.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include "bl_test.h"
@@ -46,6 +53,137 @@ static void map(const bl_plot_axes *a, double x, double y, double *px, double *p
 {
     *px = a->left + (x - a->x0) / (a->x1 - a->x0) * (a->right - a->left);
     *py = a->bottom - (y - a->y0) / (a->y1 - a->y0) * (a->bottom - a->top);
+}
+
+
+/* ---- watchdog: SIGALRM sets the context's interrupt flag (what Ctrl-C does) ---------- */
+
+static bl_ctx *volatile g_alarm_ctx;
+
+static void on_alarm(int sig)
+{
+    (void)sig;
+    if (g_alarm_ctx) bl_ctx_interrupt(g_alarm_ctx);
+}
+
+static void arm(bl_ctx *ctx, double seconds)
+{
+    g_alarm_ctx = ctx;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_alarm;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGALRM, &sa, NULL);
+    struct itimerval it;
+    memset(&it, 0, sizeof it);
+    it.it_value.tv_sec = (time_t)seconds;
+    it.it_value.tv_usec = (suseconds_t)((seconds - (double)(time_t)seconds) * 1e6);
+    setitimer(ITIMER_REAL, &it, NULL);
+}
+
+static void disarm(void)
+{
+    struct itimerval it;
+    memset(&it, 0, sizeof it);
+    setitimer(ITIMER_REAL, &it, NULL);
+    g_alarm_ctx = NULL;
+}
+
+/* Every option on degenerate data finishes (within the watchdog's 20 s) and draws. */
+static void degenerate_plots(bl_ctx *ctx)
+{
+    static const double zx[4] = {0, 1, 2, 3}, zy[4] = {0, 10, -10, 0};  /* issue 13 */
+    static const double cx[4] = {0, 1, 2, 3}, cy[4] = {5, 5, 5, 5};      /* constant */
+    static const double px[1] = {2}, py[1] = {3};                        /* single point */
+    static const double ox[3] = {0, 0, 0}, oy[3] = {0, 0, 0};            /* zero range */
+    static const double hx[3] = {-1e300, 0, 1e300}, hy[3] = {1e300, -1e300, 1e300};
+    static const double fx[3] = {-1.7e308, 0, 1.7e308}, fy[3] = {1.7e308, -1.7e308, 0};
+    static const double tx[3] = {0, 1e-300, 2e-300}, ty[3] = {0, -1e-300, 1e-300};
+    static const double gx[3] = {1e17, 1e17 + 16, 1e17 + 32}, gy[3] = {1, 2, 1};
+    static const double nx[5] = {0, 1, NAN, 3, 4}, ny[5] = {1, NAN, 2, 3, INFINITY};
+    struct { const char *name; int n; const double *x, *y; } data[] = {
+        {"zigzag", 4, zx, zy}, {"constant", 4, cx, cy}, {"single", 1, px, py},
+        {"zero", 3, ox, oy}, {"huge", 3, hx, hy}, {"full range", 3, fx, fy},
+        {"tiny", 3, tx, ty}, {"offset", 3, gx, gy}, {"nan breaks", 5, nx, ny}};
+    int nd = (int)(sizeof data / sizeof data[0]), done = 0, drawn = 0;
+    arm(ctx, 20);
+    for (int d = 0; d < nd; d++)
+        for (int variant = 0; variant < 8; variant++) {
+            bl_series s = {data[d].name, data[d].n, data[d].x, data[d].y, 0, 0, 0, 0, 0};
+            s.dashed = variant & 1;
+            s.markers = (variant >> 1) & 1;
+            s.width = variant & 4 ? 12 : 0;
+            bl_plot_opts o;
+            bl_plot_opts_default(&o);
+            o.width = 400, o.height = 260;
+            o.title = "degenerate", o.xlabel = "x [m]", o.ylabel = "y [m]";
+            o.legend = 1 + variant % 4;
+            o.grid = variant < 4;
+            if (variant >= 6) { /* an inset and given ranges around the data */
+                o.ninsets = 1;
+                o.inset[0] = (bl_inset){{-1, 4}, 0, {0, 0}, {0.5, 0.1, 0.4, 0.4}};
+                o.has_yrange = 1, o.yrange[0] = -20, o.yrange[1] = 20;
+            }
+            bl_image *img = NULL;
+            int st = bl_plot_render(ctx, &o, &s, 1, &img, NULL);
+            if (st != BL_OK)
+                fprintf(stderr, "degenerate plot '%s' variant %d: %s (%s)\n", data[d].name,
+                        variant, bl_status_name(st), bl_ctx_message(ctx));
+            done += st == BL_OK;
+            if (img) {
+                int ink = 0; /* non-white pixels: at least the frame and the labels */
+                for (int y = 0; y < img->h; y += 2)
+                    for (int x = 0; x < img->w; x += 2) ink += bl_image_get(img, x, y) != 0xffffff;
+                drawn += ink > 200;
+            }
+            bl_image_free(&img);
+        }
+    disarm();
+    ASSERT_EQ_INT(done, 8 * nd);
+    ASSERT_EQ_INT(drawn, 8 * nd);
+    bl_ctx_clear(ctx);
+}
+
+/* A heavy plot (wide dashed zig-zag of 400 000 points over the whole 2000 x 1400 image,
+ * minutes of drawing) interrupted after 0.2 s returns BL_EINTR within a second and hands
+ * back no image; the CSV writer stops likewise and leaves no file. */
+static void interrupted_plot(bl_ctx *ctx)
+{
+    enum { NP = 400000 };
+    double *x = malloc(NP * sizeof *x), *y = malloc(NP * sizeof *y);
+    if (!x || !y) {
+        free(x), free(y);
+        ASSERT_TRUE(0);
+        return;
+    }
+    for (int i = 0; i < NP; i++) x[i] = i, y[i] = i % 2 ? 1 : -1;
+    bl_series s = {"heavy", NP, x, y, 0, 0, 30, 1, 1};
+    bl_plot_opts o;
+    bl_plot_opts_default(&o);
+    o.width = 2000, o.height = 1400;
+    o.has_xrange = 1, o.xrange[0] = 0, o.xrange[1] = 2000; /* 200 segments per pixel column */
+    bl_image *img = NULL;
+    double t0 = bl_time_now();
+    arm(ctx, 0.2);
+    int st = bl_plot_render(ctx, &o, &s, 1, &img, NULL);
+    double dt = bl_time_now() - t0;
+    disarm();
+    ASSERT_EQ_INT(st, BL_EINTR);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "interrupted by user during plot");
+    ASSERT_TRUE(img == NULL);
+    ASSERT_TRUE(dt < 1.2);
+    if (!(dt < 1.2)) fprintf(stderr, "interrupted plot returned after %.2f s\n", dt);
+    ASSERT_TRUE(ctx->interrupt == 0); /* the flag is consumed */
+    bl_ctx_clear(ctx);
+    /* interrupt already pending when the CSV writer starts: no file */
+    const char *csv = BL_TEST_TMP "/plot_interrupted.csv";
+    remove(csv);
+    bl_ctx_interrupt(ctx);
+    ASSERT_EQ_INT(bl_plot_csv(ctx, &s, 1, "x", "y", csv), BL_EINTR);
+    ASSERT_TRUE(access(csv, F_OK) != 0);
+    bl_ctx_clear(ctx);
+    free(x);
+    free(y);
 }
 
 int main(void)
@@ -179,12 +317,13 @@ int main(void)
 
     /* CSV: wide form (shared x), then long form */
     const char *csv = BL_TEST_TMP "/plot.csv";
-    ASSERT_EQ_INT(bl_plot_csv(ctx, s, 2, "time [s]", csv), 0);
+    ASSERT_EQ_INT(bl_plot_csv(ctx, s, 2, "time [s]", "force [kN]", csv), 0);
     FILE *f = fopen(csv, "r");
     char line[256] = "";
     if (f) {
+        /* the y unit of the axis label goes with every series column */
         ASSERT_TRUE(fgets(line, sizeof line, f) != NULL);
-        ASSERT_STR_CONTAINS(line, "time [s],line,sine");
+        ASSERT_STR_CONTAINS(line, "time [s],line [kN],sine [kN]\n");
         for (int k = 0; k <= 100; k++) ASSERT_TRUE(fgets(line, sizeof line, f) != NULL);
         double a, b, c;
         ASSERT_EQ_INT(sscanf(line, "%lf,%lf,%lf", &a, &b, &c), 3);
@@ -193,17 +332,31 @@ int main(void)
         ASSERT_NEAR(c, 10 + 8 * sin(5.0), 1e-9);
         fclose(f);
     }
+    /* a label naming its own unit keeps it; an unlabelled series is headed by the y label */
+    s[0].label = "line [N]";
+    s[1].label = NULL;
+    ASSERT_EQ_INT(bl_plot_csv(ctx, s, 2, "t [s]", "force [kN]", csv), 0);
+    f = fopen(csv, "r");
+    if (f) {
+        ASSERT_TRUE(fgets(line, sizeof line, f) != NULL);
+        ASSERT_STR_CONTAINS(line, "t [s],line [N],force [kN]\n");
+        fclose(f);
+    }
+    s[0].label = "line";
+    s[1].label = "sine";
     s[1].n = 50;
-    ASSERT_EQ_INT(bl_plot_csv(ctx, s, 2, NULL, csv), 0);
+    ASSERT_EQ_INT(bl_plot_csv(ctx, s, 2, NULL, "uz [mm]", csv), 0);
     f = fopen(csv, "r");
     if (f) {
         int rows = 0;
         ASSERT_TRUE(fgets(line, sizeof line, f) != NULL);
-        ASSERT_STR_CONTAINS(line, "series,x,y");
+        ASSERT_STR_CONTAINS(line, "series,x,uz [mm]");
         while (fgets(line, sizeof line, f)) rows++;
         ASSERT_EQ_INT(rows, N + 50);
         fclose(f);
     }
+    degenerate_plots(ctx);
+    interrupted_plot(ctx);
     /* bad input */
     double nan1[1] = {NAN};
     bl_series bad = {"empty", 1, nan1, nan1, 0, 0, 0, 0, 0};
@@ -217,7 +370,7 @@ int main(void)
     ASSERT_EQ_INT(bl_plot_png(ctx, &o, s, 2, BL_TEST_TMP "/plot_bad.png"), BL_EINVAL);
     ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "yrange {0, -1} must have min < max");
     ASSERT_TRUE(access(BL_TEST_TMP "/plot_bad.png", F_OK) != 0);
-    ASSERT_EQ_INT(bl_plot_csv(ctx, s, 2, NULL, "/nonexistent-dir/p.csv"), BL_EIO);
+    ASSERT_EQ_INT(bl_plot_csv(ctx, s, 2, NULL, NULL, "/nonexistent-dir/p.csv"), BL_EIO);
     ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "cannot write '/nonexistent-dir/p.csv'");
     bl_ctx_clear(ctx);
     ASSERT_EQ_INT(ctx->alloc_current, 0);
