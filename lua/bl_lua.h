@@ -65,6 +65,10 @@ void bl_lua_open_io(lua_State *L);        /* ballast.import (with options), writ
 void bl_lua_pushmodel(lua_State *L, struct bl_model *m);  /* push, Lua takes ownership */
 void bl_lua_model_addmethod(lua_State *L, const char *name, lua_CFunction fn); /* Model:name */
 void bl_lua_open_mbs(lua_State *L);       /* ballast.system, ballast.System (l_mbs.c) */
+/* the bl_modes of the ballast.Modes at idx (borrowed; raises a type error naming it) */
+struct bl_modes;
+struct bl_modes *bl_lua_checkmodes(lua_State *L, int idx);
+void bl_lua_open_sim(lua_State *L);       /* ballast.simulation (l_sim.c) */
 void bl_lua_open_modal(lua_State *L);     /* Model:modal, ballast.Modes, ballast.load_modes (l_modal.c) */
 
 /* Entry point of the module (also called by the executable). */

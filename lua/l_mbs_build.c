@@ -12,6 +12,9 @@
 #include "bl_lua.h"
 #include "l_mbs.h"
 #include "mbs.h"
+#include "model.h"
+#include "modes.h"
+#include "modes_rows.h"
 
 /* ---- Lua callbacks ------------------------------------------------------------------ */
 
@@ -160,104 +163,51 @@ static double *num_list(lua_State *L, int idx, const char *fn, const char *field
     return a;
 }
 
-/* call obj:method(args...) from C with nargs arguments already pushed after obj+method */
-static void call_method(lua_State *L, int obj, const char *method, int nargs, int nres)
+/* System:flexible{ modes = Modes, model = Model, model_nodes = {...}, count = n, ...}: the
+ * FE-side adapter (modes_rows.h) extracts omega, zeta and the rows of the listed nodes in one
+ * pass in C; they are copied into Lua-owned scratch (freed by the GC even if a later field
+ * raises) and the node part of d is filled: positions and the ux uy uz rows.  Returns n. */
+static int flexible_from_modes(lua_State *L, const char *fn, bl_ffr_data *d)
 {
-    lua_getfield(L, obj, method);
-    lua_pushvalue(L, obj);
-    for (int i = 0; i < nargs; i++) lua_pushvalue(L, -2 - nargs);
-    lua_call(L, nargs + 1, nres);
-    /* remove the original argument copies below the results */
-    for (int i = 0; i < nargs; i++) lua_remove(L, -1 - nres);
-}
-
-/* push nodes = {{x,y,z}...} (model:node) and shapes (3 rows per node, modes:shape) for
- * the nn model nodes listed at mn, n modes */
-static void modes_nodes(lua_State *L, int mo, int md, int mn, int nn, int n)
-{
-    lua_createtable(L, nn, 0);
-    int nodes = lua_gettop(L);
-    lua_createtable(L, 3 * nn, 0);
-    int shapes = lua_gettop(L);
-    for (int i = 1; i <= nn; i++) {
-        lua_geti(L, mn, i);
-        call_method(L, md, "node", 1, 3);
-        lua_createtable(L, 3, 0);
-        for (int a = 0; a < 3; a++) lua_pushvalue(L, -4 + a), lua_rawseti(L, -2, a + 1);
-        lua_rawseti(L, nodes, i);
-        lua_pop(L, 3);
-        double *row = lua_newuserdatauv(L, 3 * (size_t)n * sizeof(double), 0);
-        for (int k = 1; k <= n; k++) {
-            lua_pushinteger(L, k);
-            lua_geti(L, mn, i);
-            call_method(L, mo, "shape", 2, 3);
-            for (int a = 0; a < 3; a++) row[a * n + k - 1] = lua_tonumber(L, -3 + a);
-            lua_pop(L, 3);
-        }
-        for (int a = 0; a < 3; a++) {
-            lua_createtable(L, n, 0);
-            for (int k = 0; k < n; k++) lua_pushnumber(L, row[a * n + k]), lua_rawseti(L, -2, k + 1);
-            lua_rawseti(L, shapes, 3 * (i - 1) + a + 1);
-        }
-        lua_pop(L, 1);
-    }
-}
-
-/* System:flexible{ modes = Modes, model = Model, model_nodes = {...}, count = n, ...}:
- * translate to frequencies/damping/nodes/shapes through the Modes and Model Lua APIs
- * (modes.frequencies, modes.zeta, modes:shape(k, node), model:node(i)) and replace arg 2 */
-static void flexible_from_modes(lua_State *L, const char *fn)
-{
-    int top = lua_gettop(L);
+    bl_ctx *ctx = bl_lua_ctx(L);
     lua_getfield(L, 2, "modes");
-    int mo = lua_gettop(L);
+    bl_modes *modes = bl_lua_checkmodes(L, -1);
+    lua_pop(L, 1);
     if (lua_getfield(L, 2, "model") != LUA_TUSERDATA)
         luaL_error(L, "%s: 'modes' needs 'model' (the Model the modes were computed for)", fn);
-    int md = lua_gettop(L);
+    bl_model *model = bl_lua_checkmodel(L, -1);
+    lua_pop(L, 1);
     if (lua_getfield(L, 2, "model_nodes") != LUA_TTABLE)
         luaL_error(L, "%s: 'modes' needs 'model_nodes' (a list of model node numbers)", fn);
-    int mn = lua_gettop(L), nn = (int)luaL_len(L, mn);
-    /* eigenmodes followed by the static-correction (enrichment) vectors, if any */
-    lua_getfield(L, mo, "frequencies");
-    int fr = lua_gettop(L), nall = (int)luaL_len(L, fr);
-    if (lua_getfield(L, mo, "enrich_frequencies") == LUA_TTABLE) {
-        int ne = (int)luaL_len(L, -1);
-        for (int k = 1; k <= ne; k++) lua_geti(L, -1, k), lua_rawseti(L, fr, nall + k);
-        nall += ne;
-    }
-    lua_pop(L, 1);
-    int n = (int)bl_lua_optinteger_field(L, 2, fn, "count", nall);
-    if (n < 1 || n > nall) luaL_error(L, "%s: count = %d but the modes object has %d modes", fn, n, nall);
-    lua_newtable(L);
-    int t = lua_gettop(L);
-    /* copy the other fields */
-    lua_pushnil(L);
-    while (lua_next(L, 2)) {
-        const char *k = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "";
-        if (strcmp(k, "modes") && strcmp(k, "model") && strcmp(k, "model_nodes") && strcmp(k, "count")) {
-            lua_pushvalue(L, -2);
-            lua_insert(L, -2);
-            lua_settable(L, t);
-        } else {
-            lua_pop(L, 1);
-        }
-    }
-    lua_createtable(L, n, 0);
-    for (int k = 1; k <= n; k++) lua_geti(L, fr, k), lua_rawseti(L, -2, k);
-    lua_setfield(L, t, "frequencies");
-    if (lua_getfield(L, t, "damping") == LUA_TNIL) {
-        lua_getfield(L, mo, "zeta");
-        lua_createtable(L, n, 0);
-        for (int k = 1; k <= n; k++) lua_geti(L, -2, k), lua_rawseti(L, -2, k);
-        lua_setfield(L, t, "damping");
+    int nn = (int)luaL_len(L, -1);
+    int *nodes = lua_newuserdatauv(L, ((size_t)nn + 1) * sizeof(int), 0);
+    for (int i = 0; i < nn; i++) {
+        lua_geti(L, -2, i + 1);
+        lua_Integer v = lua_tointeger(L, -1);
+        if (!lua_isinteger(L, -1) || v < 1 || v > model->nnodes)
+            luaL_error(L, "%s: model_nodes[%d] is not a node of the model (1..%d)", fn, i + 1,
+                       model->nnodes);
+        nodes[i] = (int)v - 1;
         lua_pop(L, 1);
     }
-    lua_pop(L, 1);
-    modes_nodes(L, mo, md, mn, nn, n);
-    lua_setfield(L, t, "shapes");
-    lua_setfield(L, t, "nodes");
-    lua_replace(L, 2);
-    lua_settop(L, top);
+    int nall = modes->ncols;  /* eigenmodes followed by the static corrections, if any */
+    int n = (int)bl_lua_optinteger_field(L, 2, fn, "count", nall);
+    if (n < 1 || n > nall) luaL_error(L, "%s: count = %d but the modes object has %d modes", fn, n, nall);
+    bl_modes_rows *r = NULL;
+    if (bl_modes_rows_from_model(ctx, modes, model, nodes, nn, n, &r)) return bl_lua_fail(L, fn);
+    double *om = lua_newuserdatauv(L, (size_t)n * sizeof(double), 0);
+    double *ze = lua_newuserdatauv(L, (size_t)n * sizeof(double), 0);
+    double *nx = lua_newuserdatauv(L, 3 * (size_t)nn * sizeof(double) + 1, 0);
+    double *ph = lua_newuserdatauv(L, 3 * (size_t)nn * n * sizeof(double) + 1, 0);
+    memcpy(om, r->omega, (size_t)n * sizeof(double));
+    memcpy(ze, r->zeta, (size_t)n * sizeof(double));
+    memcpy(nx, r->x, 3 * (size_t)nn * sizeof(double));
+    for (int i = 0; i < nn; i++)
+        memcpy(ph + 3 * (size_t)i * n, r->phi + 6 * (size_t)i * n, 3 * (size_t)n * sizeof(double));
+    bl_modes_rows_free(ctx, &r);
+    d->nmodes = n, d->omega = om, d->zeta = ze;
+    d->nnodes = nn, d->nx = nx, d->nphi = ph;
+    return n;
 }
 
 int bl_lua_mbs_flexible(lua_State *L)
@@ -271,32 +221,44 @@ int bl_lua_mbs_flexible(lua_State *L)
     lsys *u = bl_lua_mbs_checksys(L);
     bl_lua_checkopts(L, 2, fn, keys);
     lua_settop(L, 2);
+    int top = lua_gettop(L);
+    int n = 0, from_modes = 0;
+    bl_ffr_data d = { 0 };
     if (lua_getfield(L, 2, "modes") != LUA_TNIL) {
         lua_pop(L, 1);
-        flexible_from_modes(L, fn);
+        static const char *const excl[] = { "omega", "frequencies", "nodes", "shapes", NULL };
+        for (int i = 0; excl[i]; i++) {
+            if (lua_getfield(L, 2, excl[i]) != LUA_TNIL)
+                luaL_error(L, "%s: give either 'modes' or '%s', not both", fn, excl[i]);
+            lua_pop(L, 1);
+        }
+        n = flexible_from_modes(L, fn, &d);
+        from_modes = 1;
+        int has_damping = lua_getfield(L, 2, "damping") != LUA_TNIL;
+        lua_pop(L, 1);
+        if (has_damping) d.zeta = num_list(L, 2, fn, "damping", n, 0, 0);
     } else {
         lua_pop(L, 1);
     }
-    int top = lua_gettop(L);
-    int n = 0;
-    if (lua_getfield(L, 2, "omega") == LUA_TTABLE) n = (int)luaL_len(L, -1);
-    lua_pop(L, 1);
     int hz = 0;
-    if (!n && lua_getfield(L, 2, "frequencies") == LUA_TTABLE) n = (int)luaL_len(L, -1), hz = 1;
-    if (hz || !n) lua_pop(L, 1);
-    if (n < 1) luaL_error(L, "%s: give 'omega' [rad/s] or 'frequencies' [Hz] as a list of modes", fn);
-    double *om = num_list(L, 2, fn, hz ? "frequencies" : "omega", n, 1, 0);
-    if (hz)
-        for (int k = 0; k < n; k++) om[k] *= 2 * M_PI;
-    double *ze = num_list(L, 2, fn, "damping", n, 0, 0);
-    bl_ffr_data d = { 0 };
-    d.nmodes = n, d.omega = om, d.zeta = ze;
-    if (lua_getfield(L, 2, "nodes") == LUA_TTABLE) d.nnodes = (int)luaL_len(L, -1);
-    lua_pop(L, 1);
-    if (d.nnodes) {
-        d.nx = mat_field(L, 2, fn, "nodes", d.nnodes, 3);
-        d.nphi = mat_field(L, 2, fn, "shapes", 3 * d.nnodes, n);
-        if (!d.nphi) luaL_error(L, "%s: 'nodes' need 'shapes' (3 rows per node, one column per mode)", fn);
+    if (!from_modes) {
+        if (lua_getfield(L, 2, "omega") == LUA_TTABLE) n = (int)luaL_len(L, -1);
+        lua_pop(L, 1);
+        if (!n && lua_getfield(L, 2, "frequencies") == LUA_TTABLE) n = (int)luaL_len(L, -1), hz = 1;
+        if (hz || !n) lua_pop(L, 1);
+        if (n < 1) luaL_error(L, "%s: give 'omega' [rad/s] or 'frequencies' [Hz] as a list of modes", fn);
+        double *om = num_list(L, 2, fn, hz ? "frequencies" : "omega", n, 1, 0);
+        if (hz)
+            for (int k = 0; k < n; k++) om[k] *= 2 * M_PI;
+        double *ze = num_list(L, 2, fn, "damping", n, 0, 0);
+        d.nmodes = n, d.omega = om, d.zeta = ze;
+        if (lua_getfield(L, 2, "nodes") == LUA_TTABLE) d.nnodes = (int)luaL_len(L, -1);
+        lua_pop(L, 1);
+        if (d.nnodes) {
+            d.nx = mat_field(L, 2, fn, "nodes", d.nnodes, 3);
+            d.nphi = mat_field(L, 2, fn, "shapes", 3 * d.nnodes, n);
+            if (!d.nphi) luaL_error(L, "%s: 'nodes' need 'shapes' (3 rows per node, one column per mode)", fn);
+        }
     }
     if (lua_getfield(L, 2, "points") == LUA_TTABLE) d.npoints = (int)luaL_len(L, -1);
     lua_pop(L, 1);

@@ -1,6 +1,7 @@
 /*
- * test_ffr_modes.c -- the adapter from the FE modal basis (modes.h, dof.h) to an FFR body:
- * node shapes picked from the rows of the ux, uy, uz equations (0 for constrained DOF),
+ * test_ffr_modes.c -- the FE-side adapter (modes_rows.h) and the FFR body built from its rows
+ * (bl_sim_ffr_data): node shapes picked from the rows of the ux, uy, uz equations (0 for
+ * constrained DOF), all 6 rows per node with the rotations 0 for a 3-DOF node,
  * omega = sqrt(lambda), zeta from the modal damping, the same data through a restricted
  * ("nodal elimination") basis; and the resulting fixed-frame body under a constant point
  * force settles at the static modal solution u = sum_k phi_k phi_k^T F / omega_k^2.
@@ -12,6 +13,8 @@
 #include "dof.h"
 #include "mbs.h"
 #include "modes.h"
+#include "modes_rows.h"
+#include "sim.h"
 
 int main(void)
 {
@@ -31,7 +34,13 @@ int main(void)
     double xyz[6] = { 0, 0, 0, 1.5, 0, 0 };
     int nodes[2] = { 1, 0 };
     bl_ffr_data d;
-    ASSERT_EQ_INT(bl_ffr_data_from_modes(c, m, &dm, xyz, nodes, 2, 0, &d), 0);
+    bl_modes_rows *rw = NULL;
+    ASSERT_EQ_INT(bl_modes_rows_extract(c, m, &dm, xyz, nodes, 2, 0, &rw), 0);
+    ASSERT_EQ_INT(rw->ncols, 2);
+    ASSERT_EQ_INT(rw->ndof[0], 3);
+    ASSERT_ABS(rw->phi[(6 * 0 + 4) * 2 + 0], 0, 0);   /* no rotation rows on a 3-DOF node */
+    ASSERT_NEAR(rw->phi[(6 * 1 + 1) * 2 + 0], 0.2, 1e-15);  /* node 0 uy: row 1 */
+    ASSERT_EQ_INT(bl_sim_ffr_data(c, rw, &d), 0);
     ASSERT_EQ_INT(d.nmodes, 2);
     ASSERT_NEAR(d.omega[0], 10, 1e-15);
     ASSERT_NEAR(d.omega[1], 20, 1e-15);
@@ -50,13 +59,16 @@ int main(void)
     bl_modes *r = NULL;
     int sel[2] = { 4, 3 };
     ASSERT_EQ_INT(bl_modes_restrict(m, sel, 2, &r), 0);
-    bl_ffr_data d2;
-    ASSERT_EQ_INT(bl_ffr_data_from_modes(c, r, &dm, xyz, nodes, 1, 0, &d2), 0);
-    for (int i = 0; i < 6; i++) ASSERT_ABS(d2.nphi[i], d.nphi[i], 0);
-    bl_ffr_data_release(c, &d2);
+    bl_modes_rows *r2 = NULL;
+    ASSERT_EQ_INT(bl_modes_rows_extract(c, r, &dm, xyz, nodes, 1, 0, &r2), 0);
+    for (int i = 0; i < 12; i++) ASSERT_ABS(r2->phi[i], rw->phi[i], 0);
+    bl_modes_rows_free(c, &r2);
     int bad[1] = { 9 };
-    ASSERT_EQ_INT(bl_ffr_data_from_modes(c, m, &dm, xyz, bad, 1, 0, &d2), BL_EINVAL);
+    ASSERT_EQ_INT(bl_modes_rows_extract(c, m, &dm, xyz, bad, 1, 0, &r2), BL_EINVAL);
     ASSERT_STR_CONTAINS(bl_ctx_message(c), "node index 9 out of range");
+    ASSERT_EQ_INT(bl_modes_rows_extract(c, m, &dm, xyz, nodes, 1, 3, &r2), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(c), "3 columns asked");
+    bl_modes_rows_free(c, &rw);
     /* fixed-frame body, constant force at model node 1 -> static modal solution */
     bl_mbs *s = NULL;
     bl_mbs_new(c, &s);

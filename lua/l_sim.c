@@ -1,0 +1,480 @@
+/*
+ * l_sim.c -- Lua binding of the coupled runs (core/sim/sim.h): ballast.simulation{} returning a
+ * ballast.Simulation with :run(), :step(n), :state(), :time(), :history().  The binding only
+ * translates: it collects the track nodes the run needs (rails, load paths, probes), has the
+ * FE-side adapter extract their modal rows in C (modes_rows.h), builds the loads and probes,
+ * and turns the core history's dotted column names into nested tables (h.probes.mid.uz,
+ * h.loads[1].x, h.energy.work).  Documented in docs/api/simulation.md.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "bl_lua.h"
+#include "model.h"
+#include "modes.h"
+#include "modes_rows.h"
+#include "sim.h"
+#include "sim_lua.h"
+
+#define SIM_T "ballast.Simulation"
+static const char *const FN = "ballast.simulation";
+
+static lsim *checksim(lua_State *L, int idx)
+{
+    lsim *u = luaL_checkudata(L, idx, SIM_T);
+    if (!u->s) luaL_error(L, "ballast.Simulation: empty object");
+    return u;
+}
+
+static int sim_gc(lua_State *L)
+{
+    lsim *u = luaL_checkudata(L, 1, SIM_T);
+    bl_sim_free(&u->s);
+    return 0;
+}
+
+/* ---- node collection --------------------------------------------------------------------- */
+
+/* append model node numbers (1-based, a table at idx) to the node buffer; field names the
+ * table in errors */
+static void add_nodes(lua_State *L, lsim_nodes *nb, int idx, const char *field, int nnodes)
+{
+    idx = lua_absindex(L, idx);
+    if (!lua_istable(L, idx)) luaL_error(L, "%s: %s must be a list of node numbers, got %s", FN, field,
+                                         luaL_typename(L, idx));
+    int n = (int)luaL_len(L, idx);
+    for (int i = 1; i <= n; i++) {
+        lua_geti(L, idx, i);
+        int isint = lua_isinteger(L, -1);
+        lua_Integer v = lua_tointeger(L, -1);
+        lua_pop(L, 1);
+        if (!isint || v < 1 || v > nnodes)
+            luaL_error(L, "%s: %s[%d] is not a node of the model (1..%d)", FN, field, i, nnodes);
+        if (nb->n == nb->cap) {
+            int nc = nb->cap ? 2 * nb->cap : 256;
+            int *p = lua_newuserdatauv(L, (size_t)nc * sizeof(int), 0);
+            if (nb->n) memcpy(p, nb->v, (size_t)nb->n * sizeof(int));
+            lua_rawseti(L, nb->keep, nb->nkeep++ + 1);   /* keep it alive */
+            nb->v = p, nb->cap = nc;
+        }
+        nb->v[nb->n++] = (int)v - 1;
+    }
+}
+
+/* rails.right / rails.left from `rails` = {right = {...}, left = {...}} or layout.rails with
+ * .nodes; pushes nothing */
+static void collect_rails(lua_State *L, lsim_nodes *nb, int nnodes, int rails[2][2])
+{
+    static const char *const side[2] = { "right", "left" };
+    rails[0][0] = rails[0][1] = rails[1][0] = rails[1][1] = 0;
+    int has_rails = lua_getfield(L, 1, "rails") == LUA_TTABLE;
+    int has_layout = lua_getfield(L, 1, "layout") == LUA_TTABLE;
+    if (has_rails && has_layout) luaL_error(L, "%s: give 'layout' or 'rails', not both", FN);
+    int top = lua_gettop(L);
+    if (has_layout) {
+        if (lua_getfield(L, -1, "rails") != LUA_TTABLE)
+            luaL_error(L, "%s: layout has no 'rails' (a layout of ballast.track / ballast.bridge)", FN);
+    } else if (has_rails) {
+        lua_pushvalue(L, top - 1);
+    } else {
+        lua_settop(L, top - 2);
+        return;
+    }
+    for (int s = 0; s < 2; s++) {
+        char field[64];
+        snprintf(field, sizeof field, "%s.%s%s", has_layout ? "layout.rails" : "rails", side[s],
+                 has_layout ? ".nodes" : "");
+        if (lua_getfield(L, -1, side[s]) == LUA_TNIL) {
+            lua_pop(L, 1);
+            continue;
+        }
+        if (has_layout && lua_istable(L, -1)) lua_getfield(L, -1, "nodes");
+        else lua_pushvalue(L, -1);
+        rails[s][0] = nb->n;
+        add_nodes(L, nb, -1, field, nnodes);
+        rails[s][1] = nb->n - rails[s][0];
+        lua_pop(L, 2);
+    }
+    lua_settop(L, top - 2);
+}
+
+/* ---- loads ------------------------------------------------------------------------------- */
+
+static void read_load(lua_State *L, int li, int k, lsim_nodes *nb, int nnodes, int rails[2][2],
+                      bl_sim_load *ld, int *first)
+{
+    static const char *const keys[] = { "path", "force", "speed", "x0", "mass", "oscillator", "g",
+                                        "contact_stiffness", NULL };
+    char fn[64];
+    snprintf(fn, sizeof fn, "%s: loads[%d]", FN, k);
+    bl_lua_checkopts(L, li, fn, keys);
+    memset(ld, 0, sizeof *ld);
+    char field[64];
+    snprintf(field, sizeof field, "loads[%d].path", k);
+    int t = lua_getfield(L, li, "path");
+    *first = nb->n;
+    if (t == LUA_TSTRING) {
+        const char *r = lua_tostring(L, -1);
+        int s = !strcmp(r, "right") ? 0 : !strcmp(r, "left") ? 1 : -1;
+        if (s < 0 || rails[s][1] < 2)
+            luaL_error(L, "%s: %s = \"%s\": expected a list of nodes, or \"right\"/\"left\" with a "
+                       "layout or rails", FN, field, r);
+        *first = rails[s][0];
+        ld->npath = rails[s][1];
+    } else if (t == LUA_TNIL) {
+        luaL_error(L, "%s: missing required field '%s'", FN, field);
+    } else {
+        add_nodes(L, nb, -1, field, nnodes);
+        ld->npath = nb->n - *first;
+    }
+    lua_pop(L, 1);
+    if (ld->npath < 2) luaL_error(L, "%s: %s needs at least 2 nodes", FN, field);
+    if (lua_getfield(L, li, "force") != LUA_TNIL) {
+        if (!lua_istable(L, -1) || luaL_len(L, -1) != 3)
+            luaL_error(L, "%s: field 'force' must be {fx, fy, fz} [N]", fn);
+        for (int d = 0; d < 3; d++) {
+            lua_geti(L, -1, d + 1);
+            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: field 'force'[%d] must be a number", fn, d + 1);
+            ld->force[d] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+    }
+    lua_pop(L, 1);
+    ld->speed = bl_lua_optnumber_field(L, li, fn, "speed", 0);
+    ld->x0 = bl_lua_optnumber_field(L, li, fn, "x0", 0);
+    ld->mass = bl_lua_optnumber_field(L, li, fn, "mass", 0);
+    ld->g = bl_lua_optnumber_field(L, li, fn, "g", 9.81);
+    ld->kc = bl_lua_optnumber_field(L, li, fn, "contact_stiffness", 0);
+    if (lua_getfield(L, li, "oscillator") != LUA_TNIL) {
+        static const char *const ok[] = { "m", "k", "c", NULL };
+        char ofn[80];
+        snprintf(ofn, sizeof ofn, "%s.oscillator", fn);
+        int oi = lua_gettop(L);
+        bl_lua_checkopts(L, oi, ofn, ok);
+        ld->osc_m = bl_lua_checknumber_field(L, oi, ofn, "m");
+        ld->osc_k = bl_lua_checknumber_field(L, oi, ofn, "k");
+        ld->osc_c = bl_lua_optnumber_field(L, oi, ofn, "c", 0);
+        if (!(ld->osc_m > 0) || !(ld->osc_k > 0))
+            luaL_error(L, "%s: m and k must be > 0", ofn);
+    }
+    lua_pop(L, 1);
+    if (ld->force[0] == 0 && ld->force[1] == 0 && ld->force[2] == 0 && ld->mass == 0 &&
+        ld->osc_m == 0)
+        luaL_error(L, "%s: give at least one of 'force', 'mass', 'oscillator'", fn);
+}
+
+/* ---- probes -------------------------------------------------------------------------------- */
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* probe names sorted (deterministic order), their node slot appended to nb; leaves a table of
+ * names on the stack (keeps the strings alive) and returns the count */
+static int collect_probes(lua_State *L, lsim_nodes *nb, int nnodes, const char ***names)
+{
+    lua_newtable(L);
+    int nt = lua_gettop(L), n = 0;
+    *names = NULL;
+    if (lua_getfield(L, 1, "probes") == LUA_TNIL) {
+        lua_pop(L, 1);
+        return 0;
+    }
+    if (!lua_istable(L, -1)) luaL_error(L, "%s: probes must be a table name = { node = n }", FN);
+    int pt = lua_gettop(L);
+    lua_pushnil(L);
+    while (lua_next(L, pt)) {
+        lua_pop(L, 1);
+        if (lua_type(L, -1) != LUA_TSTRING)
+            luaL_error(L, "%s: probes: keys must be names (probes = { mid = { node = n } })", FN);
+        lua_pushvalue(L, -1);
+        lua_rawseti(L, nt, ++n);
+    }
+    const char **nm = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *nm, 0);
+    lua_rawseti(L, nt, n + 1);
+    for (int i = 0; i < n; i++) {
+        lua_rawgeti(L, nt, i + 1);
+        nm[i] = lua_tostring(L, -1);
+        lua_pop(L, 1);
+    }
+    qsort(nm, (size_t)n, sizeof *nm, cmp_str);
+    for (int i = 0; i < n; i++) {
+        char fn[96];
+        snprintf(fn, sizeof fn, "%s: probes.%s", FN, nm[i]);
+        lua_getfield(L, pt, nm[i]);
+        static const char *const keys[] = { "node", NULL };
+        bl_lua_checkopts(L, -1, fn, keys);
+        lua_getfield(L, -1, "node");
+        int isint = lua_isinteger(L, -1);
+        lua_Integer v = lua_tointeger(L, -1);
+        if (!isint || v < 1 || v > nnodes)
+            luaL_error(L, "%s: probes.%s.node is not a node of the model (1..%d)", FN, nm[i], nnodes);
+        lua_pop(L, 2);
+        lua_createtable(L, 1, 0);
+        lua_pushinteger(L, v);
+        lua_rawseti(L, -2, 1);
+        char field[96];
+        snprintf(field, sizeof field, "probes.%s.node", nm[i]);
+        add_nodes(L, nb, -1, field, nnodes);
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    *names = nm;
+    return n;
+}
+
+/* ---- constructor ---------------------------------------------------------------------------- */
+
+static int l_simulation(lua_State *L)
+{
+    static const char *const keys[] = { "model", "modes", "layout", "rails", "loads", "wheelsets",
+                                        "t_end", "distance", "dt", "every", "probes", "progress",
+                                        NULL };
+    bl_lua_checkopts(L, 1, FN, keys);
+    lua_settop(L, 1);
+    bl_ctx *ctx = bl_lua_ctx(L);
+    if (lua_getfield(L, 1, "model") == LUA_TNIL) luaL_error(L, "%s: missing required field 'model'", FN);
+    bl_model *model = bl_lua_checkmodel(L, -1);
+    if (lua_getfield(L, 1, "modes") == LUA_TNIL) luaL_error(L, "%s: missing required field 'modes'", FN);
+    bl_modes *modes = bl_lua_checkmodes(L, -1);
+    lua_settop(L, 1);
+    lsim_nodes nb = { 0 };
+    lua_newtable(L);
+    nb.keep = lua_gettop(L);
+    int rails[2][2];
+    collect_rails(L, &nb, model->nnodes, rails);
+    /* loads */
+    int nl = 0;
+    bl_sim_load *lds = NULL;
+    int *lfirst = NULL;
+    if (lua_getfield(L, 1, "loads") != LUA_TNIL) {
+        if (!lua_istable(L, -1)) luaL_error(L, "%s: loads must be a list of load tables", FN);
+        nl = (int)luaL_len(L, -1);
+        lds = lua_newuserdatauv(L, (size_t)(nl + 1) * sizeof *lds, 0);
+        lua_rawseti(L, nb.keep, nb.nkeep++ + 1);
+        lfirst = lua_newuserdatauv(L, (size_t)(nl + 1) * sizeof *lfirst, 0);
+        lua_rawseti(L, nb.keep, nb.nkeep++ + 1);
+        for (int k = 0; k < nl; k++) {
+            if (lua_geti(L, -1, k + 1) != LUA_TTABLE) luaL_error(L, "%s: loads[%d] must be a table", FN, k + 1);
+            read_load(L, lua_gettop(L), k + 1, &nb, model->nnodes, rails, &lds[k], &lfirst[k]);
+            lua_pop(L, 1);
+        }
+    }
+    lua_pop(L, 1);
+    const char **pnames = NULL;
+    int pfirst = nb.n;
+    int np = collect_probes(L, &nb, model->nnodes, &pnames);
+    int pnames_idx = lua_gettop(L);
+    if (nb.n == 0) luaL_error(L, "%s: nothing to run: give loads, wheelsets or probes", FN);
+    /* the adapter: rows of all these nodes in one pass */
+    bl_modes_rows *rows = NULL;
+    if (bl_modes_rows_from_model(ctx, modes, model, nb.v, nb.n, 0, &rows))
+        return bl_lua_fail(L, "ballast.simulation: modes");
+    lsim *u = lua_newuserdatauv(L, sizeof *u, 0);
+    memset(u, 0, sizeof *u);
+    luaL_setmetatable(L, SIM_T);
+    if (bl_sim_new(ctx, rows, &u->s)) return bl_lua_fail(L, FN);
+    for (int k = 0; k < nl; k++) {
+        int *slots = lua_newuserdatauv(L, (size_t)lds[k].npath * sizeof(int), 0);
+        for (int i = 0; i < lds[k].npath; i++) slots[i] = lfirst[k] + i;
+        lds[k].path = slots;
+        int st = bl_sim_add_load(u->s, &lds[k]);
+        lua_pop(L, 1);
+        if (st < 0) return bl_lua_fail(L, FN);
+    }
+    for (int i = 0; i < np; i++)
+        if (bl_sim_add_probe(u->s, pnames[i], pfirst + i) < 0) return bl_lua_fail(L, FN);
+    (void)pnames_idx;
+    if (bl_lua_sim_wheelsets(L, u, rails)) return bl_lua_fail(L, FN);
+    /* run length and steps */
+    double t_end = bl_lua_optnumber_field(L, 1, FN, "t_end", -1);
+    double dist = bl_lua_optnumber_field(L, 1, FN, "distance", -1);
+    if (t_end >= 0 && dist >= 0) luaL_error(L, "%s: give 't_end' or 'distance', not both", FN);
+    if (dist >= 0) {
+        double v = bl_sim_lead_speed(u->s);
+        if (!(v > 0)) luaL_error(L, "%s: distance needs a first vehicle with speed > 0", FN);
+        t_end = dist / v;
+    }
+    u->t_end = t_end;
+    bl_sim_opts o = { 0 };
+    o.dt = bl_lua_optnumber_field(L, 1, FN, "dt", 0);
+    o.every = bl_lua_optnumber_field(L, 1, FN, "every", 0);
+    o.quiet = !bl_lua_optboolean_field(L, 1, FN, "progress", 1);
+    if (bl_sim_init(u->s, &o)) return bl_lua_fail(L, FN);
+    return 1;
+}
+
+/* ---- history to Lua --------------------------------------------------------------------------- */
+
+static int hist_write_csv(lua_State *L)
+{
+    lsim *u = checksim(L, lua_upvalueindex(1));
+    const char *path = luaL_checkstring(L, 2);
+    if (bl_hist_write_csv(bl_sim_history(u->s), path)) return bl_lua_fail(L, "history:write_csv");
+    lua_settop(L, 1);
+    return 1;
+}
+
+/* navigate/create the table for the dotted path prefix of name at table t; pushes the leaf's
+ * parent and returns the last segment */
+static const char *descend(lua_State *L, int t, const char *name, char *seg, size_t n)
+{
+    lua_pushvalue(L, t);
+    const char *p = name;
+    for (;;) {
+        const char *dot = strchr(p, '.');
+        size_t len = dot ? (size_t)(dot - p) : strlen(p);
+        if (len >= n) len = n - 1;
+        memcpy(seg, p, len);
+        seg[len] = 0;
+        if (!dot) return seg;
+        char *end;
+        long idx = strtol(seg, &end, 10);
+        int num = *seg && !*end;
+        if (num) lua_geti(L, -1, idx);
+        else lua_getfield(L, -1, seg);
+        if (!lua_istable(L, -1)) {
+            lua_pop(L, 1);
+            lua_newtable(L);
+            lua_pushvalue(L, -1);
+            if (num) lua_seti(L, -3, idx);
+            else lua_setfield(L, -3, seg);
+        }
+        lua_remove(L, -2);
+        p = dot + 1;
+    }
+}
+
+static void push_history(lua_State *L, int simidx)
+{
+    const bl_hist *h = bl_sim_history(checksim(L, simidx)->s);
+    simidx = lua_absindex(L, simidx);
+    lua_newtable(L);
+    int t = lua_gettop(L);
+    char seg[96];
+    for (int c = 0; c < h->ncol; c++) {
+        const char *leaf = descend(L, t, h->name[c], seg, sizeof seg);
+        lua_createtable(L, h->nrow, 0);
+        for (int r = 0; r < h->nrow; r++) lua_pushnumber(L, h->col[c][r]), lua_rawseti(L, -2, r + 1);
+        char *end;
+        long idx = strtol(leaf, &end, 10);
+        if (*leaf && !*end) lua_seti(L, -2, idx);
+        else lua_setfield(L, -2, leaf);
+        lua_pop(L, 1);
+    }
+    lua_createtable(L, 0, 1);   /* metatable with write_csv bound to this run */
+    lua_createtable(L, 0, 1);
+    lua_pushvalue(L, simidx);
+    lua_pushcclosure(L, hist_write_csv, 1);
+    lua_setfield(L, -2, "write_csv");
+    lua_setfield(L, -2, "__index");
+    lua_setmetatable(L, t);
+}
+
+/* ---- methods ----------------------------------------------------------------------------------- */
+
+/* sim:run([t_end]) -> history; Ctrl-C stops with the history kept (h.interrupted = true) */
+static int m_run(lua_State *L)
+{
+    lsim *u = checksim(L, 1);
+    double t_end = luaL_optnumber(L, 2, u->t_end);
+    if (!(t_end >= 0)) luaL_error(L, "Simulation:run: no end time: give t_end or distance to "
+                                  "ballast.simulation, or sim:run(t_end)");
+    int st = bl_sim_run(u->s, t_end);
+    if (st && st != BL_EINTR) return bl_lua_fail(L, "Simulation:run");
+    push_history(L, 1);
+    if (st == BL_EINTR) {
+        fprintf(stderr, "ballast.simulation: %s at t = %.6g s; history kept\n",
+                bl_ctx_message(bl_lua_ctx(L)), bl_sim_time(u->s));
+        lua_pushboolean(L, 1);
+        lua_setfield(L, -2, "interrupted");
+    }
+    return 1;
+}
+
+static int m_step(lua_State *L)
+{
+    lsim *u = checksim(L, 1);
+    lua_Integer n = luaL_optinteger(L, 2, 1);
+    if (n < 0) luaL_error(L, "Simulation:step: n must be >= 0");
+    if (bl_sim_step(u->s, (int)n)) return bl_lua_fail(L, "Simulation:step");
+    lua_pushnumber(L, bl_sim_time(u->s));
+    return 1;
+}
+
+static int m_time(lua_State *L)
+{
+    lua_pushnumber(L, bl_sim_time(checksim(L, 1)->s));
+    return 1;
+}
+
+static int m_history(lua_State *L)
+{
+    checksim(L, 1);
+    push_history(L, 1);
+    return 1;
+}
+
+static void push_vec(lua_State *L, const double *v, int n)
+{
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) lua_pushnumber(L, v[i]), lua_rawseti(L, -2, i + 1);
+}
+
+/* sim:state() -> { t, q, qdot, energy = {...}, loads = { {x, u, force, z_mass, z_osc} } } */
+static int m_state(lua_State *L)
+{
+    lsim *u = checksim(L, 1);
+    bl_sim *s = u->s;
+    int n = bl_sim_rows(s)->ncols;
+    const double *qd, *q = bl_sim_q(s, &qd);
+    lua_newtable(L);
+    lua_pushnumber(L, bl_sim_time(s));
+    lua_setfield(L, -2, "t");
+    push_vec(L, q, n);
+    lua_setfield(L, -2, "q");
+    push_vec(L, qd, n);
+    lua_setfield(L, -2, "qdot");
+    double e[4];
+    bl_sim_energy(s, &e[0], &e[1], &e[2], &e[3]);
+    lua_newtable(L);
+    static const char *const en[] = { "kinetic", "strain", "dissipated", "work" };
+    for (int i = 0; i < 4; i++) lua_pushnumber(L, e[i]), lua_setfield(L, -2, en[i]);
+    lua_setfield(L, -2, "energy");
+    lua_newtable(L);
+    double x, uu[3], f[3], zu, zs;
+    for (int k = 0; bl_sim_load_state(s, k, &x, uu, f, &zu, &zs) == 0; k++) {
+        lua_newtable(L);
+        lua_pushnumber(L, x), lua_setfield(L, -2, "x");
+        push_vec(L, uu, 3), lua_setfield(L, -2, "u");
+        push_vec(L, f, 3), lua_setfield(L, -2, "force");
+        lua_pushnumber(L, zu), lua_setfield(L, -2, "z_mass");
+        lua_pushnumber(L, zs), lua_setfield(L, -2, "z_osc");
+        lua_rawseti(L, -2, k + 1);
+    }
+    bl_ctx_clear(bl_lua_ctx(L));
+    lua_setfield(L, -2, "loads");
+    return 1;
+}
+
+static int sim_tostring(lua_State *L)
+{
+    lsim *u = checksim(L, 1);
+    const bl_modes_rows *r = bl_sim_rows(u->s);
+    lua_pushfstring(L, "Simulation: t = %f s, %d track nodes x %d modal columns (%d static "
+                    "corrections)", bl_sim_time(u->s), r->nnodes, r->ncols, r->nenrich);
+    return 1;
+}
+
+void bl_lua_open_sim(lua_State *L)
+{
+    static const luaL_Reg methods[] = { { "run", m_run }, { "step", m_step }, { "time", m_time },
+                                        { "state", m_state }, { "history", m_history },
+                                        { NULL, NULL } };
+    static const luaL_Reg meta[] = { { "__gc", sim_gc }, { "__tostring", sim_tostring },
+                                     { NULL, NULL } };
+    bl_lua_newclass(L, SIM_T, methods, meta);
+    lua_pushcfunction(L, l_simulation);
+    lua_setfield(L, -2, "simulation");
+}

@@ -1,0 +1,29 @@
+/*
+ * sim_lua.h -- private to the ballast.simulation binding (l_sim.c, l_sim_wheelset.c).
+ */
+#ifndef BL_SIM_LUA_H
+#define BL_SIM_LUA_H
+
+#include "bl_lua.h"
+#include "sim.h"
+
+typedef struct lsim {
+    bl_sim *s;
+    double t_end;            /* from t_end or distance (< 0: none) */
+} lsim;
+
+/* growing list of model node indices (0-based) in Lua-owned blocks kept in table `keep` */
+typedef struct lsim_nodes {
+    int *v;
+    int n, cap;
+    int keep, nkeep;         /* stack index of the keep-alive table, entries in it */
+} lsim_nodes;
+
+/* wheelsets = {...} of ballast.simulation (table at index 1): adds one wheel/rail element per
+ * wheelset; rails[s] = {first slot, count} of the right (0) and left (1) rail.  Returns 0 or
+ * a status with the message in the context (raises itself for bad fields). */
+int bl_lua_sim_wheelsets(lua_State *L, lsim *u, int rails[2][2]);
+
+void bl_lua_open_sim(lua_State *L);
+
+#endif
