@@ -70,6 +70,7 @@ static int hash_rebuild(bl_model *m, int need)
     bl_nodehash *H = m->hash;
     if (!H) {
         H = m->hash = bl_calloc(c, 1, sizeof *H);
+        m->hash_free = bl_nodehash_free;
         if (!H) return BL_ENOMEM;
     }
     int nb = 1024;

@@ -13,7 +13,6 @@
 #include <string.h>
 
 #include "element.h"
-#include "mesher.h"
 #include "model.h"
 
 bl_model *bl_model_new(bl_ctx *ctx)
@@ -44,7 +43,7 @@ void bl_model_free(bl_model **pm)
     for (int i = 0; i < m->nset; i++) bl_free(c, m->set[i].items);
     bl_free(c, m->set);
     bl_free(c, m->id_index);
-    bl_nodehash_free(c, &m->hash);
+    if (m->hash && m->hash_free) m->hash_free(c, &m->hash);
     bl_free(c, m);
     *pm = NULL;
 }

@@ -120,6 +120,8 @@ typedef struct bl_model {
     int *id_index;         /* node indices sorted by node_id (for bl_model_node_by_id) */
     int id_index_n;        /* nnodes when id_index was built; -1 = stale */
     struct bl_nodehash *hash;  /* spatial hash of node coordinates (mesher.c) */
+    /* how to free `hash`: set by its owner (mesher.c), so the model needs no mesher code */
+    void (*hash_free)(bl_ctx *ctx, struct bl_nodehash **h);
 } bl_model;
 
 /* Create an empty model; ctx is borrowed (must outlive the model). NULL on ENOMEM. */

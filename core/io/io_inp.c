@@ -108,46 +108,6 @@ int bl_inp_perr_at(inp *p, int file, int line, int status, const char *msg)
 
 /* ---- reading lines -------------------------------------------------------------------- */
 
-static int read_whole(bl_ctx *ctx, const char *path, char **out)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return bl_ctx_error(ctx, BL_EIO, "cannot open '%s': %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *b = bl_malloc(ctx, cap);
-    if (!b) {
-        fclose(f);
-        return BL_ENOMEM;
-    }
-    size_t r;
-    while ((r = fread(b + n, 1, cap - n - 1, f)) > 0) {
-        n += r;
-        if (n + 1 >= cap) {
-            char *nb = bl_realloc(ctx, b, cap * 2);
-            if (!nb) {
-                bl_free(ctx, b);
-                fclose(f);
-                return BL_ENOMEM;
-            }
-            b = nb;
-            cap *= 2;
-        }
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        bl_free(ctx, b);
-        return bl_ctx_error(ctx, BL_EIO, "error reading '%s'", path);
-    }
-    b[n] = 0;
-    *out = b;
-    return BL_OK;
-}
-
-int bl_io_read_text(bl_ctx *ctx, const char *path, char **out)
-{
-    return read_whole(ctx, path, out);
-}
-
 static int push_file(inp *p, const char *path)
 {
     if (p->depth >= INP_MAX_DEPTH)
@@ -161,7 +121,7 @@ static int push_file(inp *p, const char *path)
     memcpy(name, path, len + 1);
     p->files[p->nfiles++] = name;
     frame *f = &p->fr[p->depth];
-    if ((st = read_whole(p->ctx, path, &f->buf))) return st;
+    if ((st = bl_io_read_text(p->ctx, path, &f->buf))) return st;
     f->path = name;
     f->pos = f->buf;
     f->line = 0;
@@ -1026,18 +986,4 @@ int bl_io_read_inp(bl_model *m, const char *path)
     bl_ctx_stat_set(p.ctx, "io.inp_ignored_keywords", p.ignored);
     inp_free(&p);
     return st;
-}
-
-static int has_ext(const char *path, const char *ext)
-{
-    size_t n = strlen(path), e = strlen(ext);
-    return n > e && !strcasecmp(path + n - e, ext);
-}
-
-int bl_io_read(bl_model *m, const char *path)
-{
-    if (has_ext(path, ".inp")) return bl_io_read_inp(m, path);
-    if (has_ext(path, ".msh")) return bl_io_read_msh(m, path, BL_HEX_FULL);
-    return bl_ctx_error(m->ctx, BL_EUNSUP, "import '%s': unknown file type (expected .inp or "
-                        ".msh)", path);
 }
