@@ -438,7 +438,10 @@ static void geom_params(lua_State *L, const char *fn, bl_geom_params *p)
     p->step = num(L, fn, "step", p->step, 0);
 }
 
-static void push_side(lua_State *L, const bl_geom_side *s)
+/* One side of a geometry row; ysign = -1 for the right side: the core gives each side's Y
+ * in its own mirrored frame (outwards from the track centre), the binding reports track
+ * coordinates (right rail at y < 0, docs/api/track.md "Rail sides"). */
+static void push_side(lua_State *L, const bl_geom_side *s, double ysign)
 {
     lua_createtable(L, 0, 10);
     setnum(L, "y_rail", s->y_rail);
@@ -446,7 +449,7 @@ static void push_side(lua_State *L, const bl_geom_side *s)
     setnum(L, "angle", s->angle);
     setnum(L, "r", s->r);
     setnum(L, "X", s->X);
-    setnum(L, "Y", s->Y);
+    setnum(L, "Y", ysign * s->Y);
     setnum(L, "Z", s->Z);
     lua_pushboolean(L, s->two_point);
     lua_setfield(L, -2, "two_point");
@@ -465,9 +468,9 @@ static void push_row(lua_State *L, const bl_geom_row *r)
     setnum(L, "z", r->z);
     setnum(L, "dr", r->dr);
     setnum(L, "conicity", r->conicity);
-    push_side(L, &r->right);
+    push_side(L, &r->right, -1.0);
     lua_setfield(L, -2, "right");
-    push_side(L, &r->left);
+    push_side(L, &r->left, 1.0);
     lua_setfield(L, -2, "left");
 }
 
@@ -597,6 +600,30 @@ static void read_array(lua_State *L, const char *fn, const char *what, int n, do
     }
 }
 
+/* Rail sides (docs/api/track.md, "Rail sides"): x along the track, z up, y to the LEFT of
+ * a vehicle running towards +x, so the RIGHT rail is at y < 0 (ballast.track's
+ * layout.rails.right, the wheelset preset's right suspension) and the left rail at y > 0.
+ * The core's side is the sign of Y towards the profile's field side: -1 right, +1 left. */
+static const char *const RAIL_SIDES[] = {"right", "left", NULL};
+#define TRACK_HALF_GAUGE 0.75565   /* ballast.track's default gauge 1.5113 m / 2 */
+/* Contact forces above this are no physical wheel load (a 40 t heavy-haul axle puts 0.2 MN
+ * on a wheel; impacts of wheel flats reach a few times that): a wrong rail side, position
+ * or unit.  wheel_rail{max_force=} changes it. */
+#define MAX_CONTACT_FORCE 2e6
+
+/* side = "right" | "left" (numbers are refused: their meaning was ambiguous) -> core sign */
+static int side_field(lua_State *L, const char *fn, int def)
+{
+    int t = lua_getfield(L, 1, "side");
+    if (t == LUA_TNUMBER)
+        luaL_error(L, "%s: field 'side' must be \"right\" (the rail at y < 0) or \"left\" "
+                   "(y > 0), got the number %s (numbers are not accepted: x runs along the "
+                   "track, z up, y to the left)", fn, luaL_tolstring(L, -1, NULL));
+    lua_pop(L, 1);
+    if (t == LUA_TNIL) return def;
+    return bl_lua_optenum_field(L, 1, fn, "side", RAIL_SIDES, 0) == 0 ? -1 : 1;
+}
+
 /* ballast.contact.rail{profile=, x=, side=, Y0=, Z0=} */
 static int l_rail(lua_State *L)
 {
@@ -605,8 +632,15 @@ static int l_rail(lua_State *L)
     bl_lua_checkopts(L, 1, fn, keys);
     lua_getfield(L, 1, "profile");
     bl_profile *p = check_profile(L, -1);
-    int side = (int)bl_lua_optinteger_field(L, 1, fn, "side", 1);
-    double Y0 = num(L, fn, "Y0", 0.7534, 0), Z0 = num(L, fn, "Z0", 0, 0);
+    int side = side_field(L, fn, -1);
+    double Y0 = num(L, fn, "Y0", side * TRACK_HALF_GAUGE, 0), Z0 = num(L, fn, "Z0", 0, 0);
+    if (Y0 * side <= 0) {
+        char msg[256];
+        snprintf(msg, sizeof msg, "%s: field 'Y0' = %g m puts the %s rail on the wrong side: "
+                 "the right rail lies at y < 0, the left at y > 0 (x along the track, z up)",
+                 fn, Y0, side < 0 ? "right" : "left");
+        return luaL_error(L, "%s", msg);
+    }
     lua_getfield(L, 1, "x");
     int n = lua_istable(L, -1) ? (int)luaL_len(L, -1) : 0;
     if (n < 2) return luaL_error(L, "%s: x must list at least 2 node positions [m]", fn);
@@ -654,6 +688,8 @@ static int rail_index(lua_State *L)
     lrail *u = check_rail(L, 1);
     const char *k = luaL_checkstring(L, 2);
     if (!strcmp(k, "n")) lua_pushinteger(L, u->r->n);
+    else if (!strcmp(k, "side")) lua_pushstring(L, u->r->side < 0 ? "right" : "left");
+    else if (!strcmp(k, "Y0")) lua_pushnumber(L, u->r->Y0);
     else if (!strcmp(k, "set_state")) lua_pushcfunction(L, rail_set_state);
     else return luaL_error(L, "ballast.Rail has no field or method '%s'", k);
     return 1;
@@ -700,7 +736,7 @@ static int l_wheel_rail(lua_State *L)
 {
     static const char *const keys[] = {"rail", "wheel", "side", "r0", "position", "roll",
                                        "yaw", "pitch", "velocity", "omega", "E", "nu", "mu",
-                                       "damping", "method", "nx", "ny", NULL};
+                                       "damping", "method", "nx", "ny", "max_force", NULL};
     static const char *const methods[] = {"linear", "johnson_vermeulen", "shen_hedrick_elkins",
                                           "fastsim", NULL};
     const char *fn = "ballast.contact.wheel_rail";
@@ -712,7 +748,13 @@ static int l_wheel_rail(lua_State *L)
     lua_pop(L, 2);
     bl_ctx *ctx = bl_lua_ctx(L);
     bl_wheel w;
-    int side = (int)bl_lua_optinteger_field(L, 1, fn, "side", 1);
+    int side = side_field(L, fn, u->r->side);
+    if (side != u->r->side)
+        return luaL_error(L, "%s: field 'side' = \"%s\" but the rail is the %s rail (a wheel "
+                          "runs on the rail of its own side)", fn, side < 0 ? "right" : "left",
+                          u->r->side < 0 ? "right" : "left");
+    double fmax = num(L, fn, "max_force", MAX_CONTACT_FORCE, 0);
+    if (!(fmax > 0)) return luaL_error(L, "%s: field 'max_force' must be > 0", fn);
     if (bl_wheel_init(ctx, &w, wp, side, num(L, fn, "r0", 0.46, 0))) return bl_lua_fail(L, fn);
     vec3_field(L, fn, "position", w.R);
     vec3_field(L, fn, "velocity", w.Rd);
@@ -734,6 +776,17 @@ static int l_wheel_rail(lua_State *L)
         bl_free(ctx, Q);
         return bl_lua_fail(L, fn);
     }
+    for (int i = 0; i < res.ncontact; i++)
+        if (res.c[i].N > fmax) {
+            char msg[384];
+            snprintf(msg, sizeof msg, "%s: contact %d: normal force N = %.3g N exceeds "
+                     "max_force = %.3g N, far beyond any wheel load (penetration %.3g mm at y "
+                     "= %.4f m): check the rail side (right rail at y < 0), the wheel position "
+                     "(m, wheel centre at the taping line) and Z0", fn, i + 1, res.c[i].N, fmax,
+                     1e3 * res.c[i].delta, res.c[i].p_r[1]);
+            bl_free(ctx, Q);
+            return luaL_error(L, "%s", msg);
+        }
     lua_createtable(L, 0, 6);
     lua_pushinteger(L, res.ncontact);
     lua_setfield(L, -2, "ncontact");

@@ -302,16 +302,19 @@ static void trunc_warning(const ltrunc *t, const bl_modes *m, int worst, char *b
     buf[0] = 0;
     if (worst < 0 || !(t->out[3 * worst] < BL_MODAL_TRUNCATION_WARN)) return;
     char where[96];
-    if (t->node[worst] < 0) snprintf(where, sizeof where, "under the model's loads");
+    int loads = t->node[worst] < 0;
+    if (loads) snprintf(where, sizeof where, "under the model's loads");
     else snprintf(where, sizeof where, "at rail node %d (uz)", t->node[worst] + 1);
     snprintf(buf, len, "Model:modal: warning: the %d modes%s (up to %.4g Hz) capture only "
              "%.1f %% of the static flexibility %s, so dynamic displacements there come out "
-             "too small; add static corrections at the loaded/rail nodes, e.g. model:modal{ "
-             "count = %d, enrich = { nodes = model:select{ set = \"rail\" } } }, or compute "
-             "more modes (figures in modes.truncation; check = false skips the check)",
+             "too small; add static corrections at the %s nodes, e.g. model:modal{ count = "
+             "%d, enrich = { nodes = %s } }, or compute more modes (figures in "
+             "modes.truncation; check = false skips the check)",
              m->nmodes, m->nenrich ? " and static corrections" : "",
              m->nmodes ? m->freq[m->nmodes - 1] : 0.0, 100 * t->out[3 * worst], where,
-             m->nmodes);
+             loads ? "loaded" : "rail", m->nmodes,
+             loads ? "<the loaded nodes>, dofs = { <the loaded directions> }"
+                   : "model:select{ set = \"rail\" }");
 }
 
 /* modes.truncation = { captured =, loads = {captured, static, modal}, rail = {captured,

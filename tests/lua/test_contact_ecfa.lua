@@ -3,6 +3,8 @@
 -- head (R = 0.3 m): penetration delta = R - (g (Y0 - Yw) + R + Zc - r0)/sqrt(1 + g^2),
 -- N = K_H delta^1.5; creepage xi = 1 - omega rho / V for a wheel rolling at V with
 -- angular velocity omega (rho = distance of the wheel contact point below the axle).
+-- Rail sides (docs/api/track.md): the left rail at y > 0, the right rail at y < 0; the
+-- right-side contact is the mirror image of the left one (same delta, N, angle).
 local T = dofile(os.getenv("BALLAST_SOURCE") .. "/tests/lua/testlib.lua")
 local ballast = require "ballast"
 local c = ballast.contact
@@ -14,8 +16,9 @@ local cone = c.profile{ points = { { -0.06, -0.06 * g }, { 0, 0 }, { 0.06, 0.06 
                         kind = "wheel", name = "cone" }
 local xs = {}
 for i = 0, 40 do xs[#xs + 1] = 0.25 * i end
-local rail = c.rail{ profile = rprof, x = xs, side = 1, Y0 = Y0, Z0 = 0 }
+local rail = c.rail{ profile = rprof, x = xs, side = "left", Y0 = Y0, Z0 = 0 }
 T.eq(rail.n, 41, "rail nodes")
+T.eq(rail.side, "left", "rail side")
 
 local Yw, d0 = 0.751, 1e-4
 local Zc = r0 - R + (R - d0) * math.sqrt(1 + g * g) - g * (Y0 - Yw)
@@ -39,6 +42,35 @@ local sz = 0
 for i = 0, rail.n - 1 do sz = sz + res.Q[6 * i + 3] end
 T.near(sz, -ct.force[3], 1e-12, "sum of rail vertical generalized forces")
 T.near(res.wheel_force[3], ct.force[3], 1e-12, "wheel force")
+
+-- the right rail (y < 0) is the mirror image
+do
+  local rr = c.rail{ profile = rprof, x = xs, side = "right", Y0 = -Y0, Z0 = 0 }
+  T.eq(rr.side, "right", "right rail")
+  local m = c.wheel_rail{ rail = rr, wheel = cone, r0 = r0, position = { 5.1, -Yw, Zc },
+                          velocity = { V, 0, 0 }, omega = { 0, V / r0, 0 }, mu = 0.3 }
+  local cm = m.contacts[1]
+  T.abs(cm.delta, ct.delta, 1e-12, "mirror: penetration")
+  T.near(cm.N, ct.N, 1e-9, "mirror: N")
+  T.near(cm.angle, ct.angle, 1e-9, "mirror: contact angle (towards the flange)")
+  T.near(cm.point[2], -ct.point[2], 1e-9, "mirror: contact point y")
+  T.near(cm.force[2], -ct.force[2], 1e-6, "mirror: lateral force")
+  T.near(cm.force[3], ct.force[3], 1e-9, "mirror: vertical force")
+  T.near(c.rail{ profile = rprof, x = xs }.Y0, -1.5113 / 2, 1e-12, "default: the right rail of ballast.track")
+  T.raises(function() c.rail{ profile = rprof, x = xs, side = 1 } end, "must be \"right\"",
+           "numeric side refused")
+  T.raises(function() c.rail{ profile = rprof, x = xs, side = "right", Y0 = 0.75 } end,
+           "wrong side", "right rail at y > 0 refused")
+  T.raises(function() c.rail{ profile = rprof, x = xs, side = "middle" } end, "side", "bad side name")
+  T.raises(function() c.wheel_rail{ rail = rr, wheel = cone, side = "left", position = { 5.1, -Yw, Zc } } end,
+           "is the right rail", "wheel of the other side")
+  -- the left wheel placed over the right rail's field side sinks 1 cm into it: an error,
+  -- not a 10^8 N force
+  T.raises(function() c.wheel_rail{ rail = rail, wheel = cone, r0 = r0, position = { 5.1, Yw, Zc - 0.01 } } end,
+           "exceeds max_force", "absurd contact force")
+  local big = c.wheel_rail{ rail = rail, wheel = cone, r0 = r0, position = { 5.1, Yw, Zc - 0.01 }, max_force = 1e12 }
+  T.check(big.contacts[1].N > 2e6, "max_force raised: " .. big.contacts[1].N)
+end
 
 -- the rail deflected 0.05 mm at the contact: penetration drops by ~0.05 mm
 local q = {}
@@ -81,7 +113,7 @@ do
   local pts = {}
   for i = -8, 8 do local y = i * 0.005; pts[#pts + 1] = { y, -y * y / (2 * Rc) } end
   local crown = c.profile{ points = pts, kind = "rail", name = "crown" }
-  local flat_rail = c.rail{ profile = crown, x = xs, side = 1, Y0 = Y0, Z0 = 0 }
+  local flat_rail = c.rail{ profile = crown, x = xs, side = "left", Y0 = Y0, Z0 = 0 }
   local rc = c.wheel_rail{ rail = flat_rail, wheel = cyl, r0 = r0, position = { 5.1, Y0, r0 - 1e-4 } }
   T.eq(rc.status, "contact", "cylinder on a 2 km crown: contact")
   T.near(rc.contacts[1].B, 1 / (2 * Rc), 1e-3, "lateral relative curvature 1/(2R)")
