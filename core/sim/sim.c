@@ -379,7 +379,7 @@ static int statics(bl_sim *s)
             dq = fmax(dq, fabs(qn - q[k])), qq = fmax(qq, fabs(qn));
             q[k] = qn;
         }
-        if (dq <= 1e-12 * qq) break;
+        if (!s->ne || dq <= 1e-12 * qq) break;   /* linear: one solve without elements */
         if (it == maxit - 1)
             st = bl_ctx_error(s->ctx, BL_EDIVERGE, "static start: no fixed point after %d "
                               "iterations (change %g of %g)", maxit, dq, qq);

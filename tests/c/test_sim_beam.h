@@ -27,8 +27,10 @@ typedef struct sbeam {
     double L, EI, mu;        /* span [m], bending stiffness [N m^2], mass per length [kg/m] */
 } sbeam;
 
-/* nel elements, square section h; shear = 0: Euler-Bernoulli elements */
-static inline int sbeam_build(sbeam *b, double L, double h, int nel, int count, int shear)
+/* nel elements, square section h; shear = 0: Euler-Bernoulli elements; planar: only uz and
+ * ry free (vertical bending in the x-z plane) */
+static inline int sbeam_build(sbeam *b, double L, double h, int nel, int count, int shear,
+                              int planar)
 {
     memset(b, 0, sizeof *b);
     b->ctx = bl_ctx_new();
@@ -47,6 +49,8 @@ static inline int sbeam_build(sbeam *b, double L, double h, int nel, int count, 
     int st = bl_mesh_beam(b->m, pts, 2, nel, im, is, ip, &first, &b->nodes, &b->nn);
     if (!st) st = bl_model_fix(b->m, b->nodes[0], 1u | 2u | 4u | 8u, NULL);
     if (!st) st = bl_model_fix(b->m, b->nodes[b->nn - 1], 2u | 4u | 8u, NULL);
+    for (int i = 0; planar && !st && i < b->nn; i++)
+        st = bl_model_fix(b->m, b->nodes[i], 1u | 2u | 8u | 32u, NULL);
     if (!st) st = bl_assembly_new(b->ctx, b->m, &b->a);
     if (!st) st = bl_assembly_build(b->a, BL_ASM_K | BL_ASM_M);
     bl_modal_opts o;

@@ -95,7 +95,7 @@ static void run_case(sbeam *b, double alpha, double zeta)
 int main(void)
 {
     sbeam b;
-    ASSERT_EQ_INT(sbeam_build(&b, 20.0, 0.3, 40, 24, 0), 0);
+    ASSERT_EQ_INT(sbeam_build(&b, 20.0, 0.3, 40, 24, 0, 0), 0);
     if (!b.md) return BL_TEST_END();
     run_case(&b, 0.1, 0.0);
     run_case(&b, 0.5, 0.0);
