@@ -43,6 +43,10 @@ const char *bl_lua_optstring_field(lua_State *L, int idx, const char *fn, const 
 /* String field restricted to one of `choices` (NULL-terminated); returns its index. */
 int bl_lua_optenum_field(lua_State *L, int idx, const char *fn, const char *field,
                          const char *const choices[], int def);
+/* The value at stack index idx must be one of `choices`; returns its index, else raises
+ * "fn: <what> is "x"; expected one of "a", "b"" (what: e.g. "field 'damping'"). */
+int bl_lua_checkenum(lua_State *L, int idx, const char *fn, const char *what,
+                     const char *const choices[]);
 
 /* Register a class metatable: name (e.g. "ballast.Model"), methods, __gc/__tostring in
  * `meta`.  Methods are reachable through __index: the methods table itself, or, when `meta`

@@ -67,7 +67,8 @@ static int modes_set_map(bl_ctx *ctx, lmodes *u, const bl_dofmap *d)
     return BL_OK;
 }
 
-/* Node indices from a Selection (its :list()) or a table of 1-based integers. */
+/* Node indices (0-based) from a Selection (its :list()) or a table of 1-based integers, in
+ * Lua-owned scratch left on the top of the stack (an error later leaks nothing). */
 static int *node_list(lua_State *L, int idx, const char *fn, int nnodes, int *n)
 {
     idx = lua_absindex(L, idx);
@@ -81,24 +82,23 @@ static int *node_list(lua_State *L, int idx, const char *fn, int nnodes, int *n)
         lua_pushvalue(L, idx);
     }
     int k = (int)luaL_len(L, -1);
-    int *v = malloc(sizeof(int) * (size_t)(k > 0 ? k : 1));
-    for (int i = 0; v && i < k; i++) {
-        lua_geti(L, -1, i + 1);
+    int *v = lua_newuserdatauv(L, sizeof(int) * (size_t)(k > 0 ? k : 1), 0);
+    for (int i = 0; i < k; i++) {
+        lua_geti(L, -2, i + 1);
         lua_Integer x = lua_tointeger(L, -1);
         lua_pop(L, 1);
-        if (x < 1 || x > nnodes) {
-            free(v);
+        if (x < 1 || x > nnodes)
             luaL_error(L, "%s: node %d (entry %d) out of range 1..%d", fn, (int)x, i + 1, nnodes);
-        }
         v[i] = (int)x - 1;
     }
-    lua_pop(L, 1);
+    lua_remove(L, -2); /* the list; the scratch stays on top */
     *n = k;
     return v;
 }
 
 /* enrich = {nodes = <selection|table>, dofs = {"uz", ...}}: parsed before anything is
- * allocated (Lua errors would leak core objects).  *nodes malloc'd (0-based). */
+ * allocated (Lua errors would leak core objects).  *nodes (0-based) is Lua-owned scratch
+ * left on the top of the stack, above the enrich table at idx. */
 static void enrich_parse(lua_State *L, int idx, int nnodes, int **nodes, int *nn, int *dmask)
 {
     const char *fn = "Model:modal";
@@ -110,14 +110,14 @@ static void enrich_parse(lua_State *L, int idx, int nnodes, int **nodes, int *nn
         luaL_checktype(L, -1, LUA_TTABLE);
         for (int i = 1; i <= (int)luaL_len(L, -1); i++) {
             lua_geti(L, -1, i);
-            *dmask |= 1 << luaL_checkoption(L, -1, NULL, DOF_NAMES);
+            *dmask |= 1 << bl_lua_checkenum(L, -1, fn, "enrich.dofs entry", DOF_NAMES);
             lua_pop(L, 1);
         }
     }
     lua_pop(L, 1);
     if (lua_getfield(L, idx, "nodes") == LUA_TNIL) luaL_error(L, "%s: enrich needs nodes=", fn);
     *nodes = node_list(L, -1, "Model:modal (enrich.nodes)", nnodes, nn);
-    lua_pop(L, 1);
+    lua_remove(L, -2); /* the nodes field */
 }
 
 /* Free equation numbers of the selected node DOFs (constrained/absent ones skipped). */
@@ -181,7 +181,7 @@ static void damping_parse(lua_State *L, ldamp *d)
         d->zeta = lua_tonumber(L, -1);
     } else if (t == LUA_TSTRING) {
         static const char *const kinds[] = {"rayleigh", "full", NULL};
-        d->kind = 4 + luaL_checkoption(L, -1, NULL, kinds);
+        d->kind = 4 + bl_lua_checkenum(L, -1, "Model:modal", "field 'damping'", kinds);
     } else if (t == LUA_TTABLE && lua_getfield(L, -1, "alpha") != LUA_TNIL) {
         d->kind = 3;
         d->alpha = luaL_checknumber(L, -1);
@@ -197,8 +197,9 @@ static void damping_parse(lua_State *L, ldamp *d)
             luaL_checknumber(L, -1);
             lua_pop(L, 1);
         }
-        d->z = malloc(sizeof(double) * (size_t)(d->n > 0 ? d->n : 1));
-        for (int i = 0; d->z && i < d->n; i++) {
+        d->z = lua_newuserdatauv(L, sizeof(double) * (size_t)(d->n > 0 ? d->n : 1), 0);
+        lua_insert(L, -2); /* Lua-owned scratch, kept below the damping field popped below */
+        for (int i = 0; i < d->n; i++) {
             lua_geti(L, -1, i + 1);
             d->z[i] = lua_tonumber(L, -1);
             lua_pop(L, 1);
@@ -379,9 +380,11 @@ static int m_modal(lua_State *L)
     modal_opts(L, &o);
     ldamp dmp;
     int *enodes = NULL, enn = 0, emask = 0;
-    if (lua_getfield(L, 2, "enrich") != LUA_TNIL)
+    if (lua_getfield(L, 2, "enrich") != LUA_TNIL) {
         enrich_parse(L, -1, model->nnodes, &enodes, &enn, &emask);
-    lua_pop(L, 1);
+        lua_remove(L, -2); /* the enrich table; the node scratch stays */
+    } else
+        lua_pop(L, 1);
     int check = bl_lua_optboolean_field(L, 2, fn, "check", 1);
     damping_parse(L, &dmp);
     bl_assembly *a = NULL;
@@ -404,8 +407,6 @@ static int m_modal(lua_State *L)
     if (!st) st = damping_apply(&dmp, a, u->m);
     if (!st) st = modes_set_map(ctx, u, a->dof);
     free(eq);
-    free(enodes);
-    free(dmp.z);
     bl_assembly_free(&a);
     if (st) {
         trunc_free(&tr);
@@ -492,19 +493,18 @@ static int modes_restrict(lua_State *L)
     const char *fn = "Modes:restrict";
     if (!u->eq_node) return luaL_error(L, "%s: no node map (load with the model)", fn);
     int nn = 0, *nodes = node_list(L, 2, fn, u->nnodes, &nn), ns = 0;
-    unsigned char *want = calloc((size_t)u->nnodes, 1);
-    int *sel = malloc(sizeof(int) * (size_t)(u->m->ndof > 0 ? u->m->ndof : 1));
-    for (int i = 0; want && i < nn; i++) want[nodes[i]] = 1;
-    for (int r = 0; sel && want && r < u->m->ndof; r++) {
+    /* Lua-owned scratch: nothing leaks if a call below raises */
+    unsigned char *want = lua_newuserdatauv(L, (size_t)u->nnodes + 1, 0);
+    int *sel = lua_newuserdatauv(L, sizeof(int) * (size_t)(u->m->ndof > 0 ? u->m->ndof : 1), 0);
+    memset(want, 0, (size_t)u->nnodes + 1);
+    for (int i = 0; i < nn; i++) want[nodes[i]] = 1;
+    for (int r = 0; r < u->m->ndof; r++) {
         int g = u->m->rows ? u->m->rows[r] : r;
         if (u->eq_node[g] >= 0 && want[u->eq_node[g]]) sel[ns++] = r; /* -1: internal */
     }
-    free(nodes);
-    free(want);
     lmodes *v = push_modes(L);
     bl_ctx *ctx = bl_lua_ctx(L);
     int st = bl_modes_restrict(u->m, sel, ns, &v->m);
-    free(sel);
     if (!st) {
         bl_dofmap d = {.nnodes = u->nnodes, .neq = 0, .eq_node = u->eq_node, .eq_dof = u->eq_dof};
         int nrow = 0;
@@ -665,9 +665,12 @@ static int modes_tostring(lua_State *L)
 {
     lmodes *u = checkmodes(L, 1);
     bl_modes *m = u->m;
-    lua_pushfstring(L, "Modes: %d modes (%f - %f Hz) + %d static corrections, %d rows",
-                    m->nmodes, m->nmodes ? m->freq[0] : 0.0,
-                    m->nmodes ? m->freq[m->nmodes - 1] : 0.0, m->nenrich, m->ndof);
+    /* frequencies with 5 significant digits (lua_pushfstring's %f prints 14) */
+    char buf[160];
+    snprintf(buf, sizeof buf, "Modes: %d modes (%.5g - %.5g Hz) + %d static corrections, %d rows",
+             m->nmodes, m->nmodes ? m->freq[0] : 0.0, m->nmodes ? m->freq[m->nmodes - 1] : 0.0,
+             m->nenrich, m->ndof);
+    lua_pushstring(L, buf);
     return 1;
 }
 

@@ -191,8 +191,21 @@ const char *bl_lua_optstring_field(lua_State *L, int idx, const char *fn, const 
 int bl_lua_optenum_field(lua_State *L, int idx, const char *fn, const char *field,
                          const char *const choices[], int def)
 {
-    const char *s = bl_lua_optstring_field(L, idx, fn, field, NULL);
-    if (!s) return def;
+    if (!bl_lua_optstring_field(L, idx, fn, field, NULL)) return def;
+    char what[96];
+    snprintf(what, sizeof what, "field '%s'", field);
+    lua_getfield(L, idx, field);
+    int k = bl_lua_checkenum(L, -1, fn, what, choices);
+    lua_pop(L, 1);
+    return k;
+}
+
+int bl_lua_checkenum(lua_State *L, int idx, const char *fn, const char *what,
+                     const char *const choices[])
+{
+    const char *s = lua_type(L, idx) == LUA_TSTRING ? lua_tostring(L, idx) : NULL;
+    if (!s)
+        return luaL_error(L, "%s: %s must be a string, got %s", fn, what, luaL_typename(L, idx));
     for (int i = 0; choices[i]; i++)
         if (strcmp(choices[i], s) == 0) return i;
     luaL_Buffer b;
@@ -204,7 +217,7 @@ int bl_lua_optenum_field(lua_State *L, int idx, const char *fn, const char *fiel
         luaL_addchar(&b, '"');
     }
     luaL_pushresult(&b);
-    return luaL_error(L, "%s: field '%s' is \"%s\"; expected one of %s", fn, field, s,
+    return luaL_error(L, "%s: %s is \"%s\"; expected one of %s", fn, what, s,
                       lua_tostring(L, -1));
 }
 
