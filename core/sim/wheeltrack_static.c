@@ -1,0 +1,363 @@
+/*
+ * wheeltrack_static.c -- the static start of the wheelset/track element and its time step
+ * (wheeltrack.h).  Theory: docs/theory/wheeltrack.md.
+ *
+ * Static start.  Unknowns: the wheelset height z and roll phi (yaw and lateral position as
+ * given), and the track's modal coordinates eta.  Equations: sum of the vertical wheel forces
+ * = static_load, roll moment about the axle centre = 0, and the modal static equations
+ * omega_k^2 eta_k = Q_k(eta, z, phi) (the fixed-frame FFR track: K_modal = diag(omega^2) for
+ * mass-normalized modes).  Solved as a fixed point over eta (the contact forces hardly move
+ * the contact points, so it converges in a few passes), and for given eta by a Hertz-law
+ * update of the two penetrations: with N ~ K_H delta^1.5 (Hertz 1882; Johnson, Contact
+ * Mechanics 1985, eq. 4.23) the penetration that carries W_k is delta (W_k / F_k)^(2/3); the
+ * loads W_k split static_load so that the roll moment vanishes (lateral creep/normal-force
+ * moments included); the penetration changes map to (dz, dphi) through the contact points'
+ * vertical motion dz + y_k dphi.  A rolling wheelset is started in steady rolling: the
+ * evaluation uses its forward velocity and the spin Omega for which the creep forces exert
+ * no moment about the axle (one contact per wheel: xi = 0, Omega = V / r), so the steady
+ * spin-creep forces (whose lateral component is inclined by the contact angle and so also
+ * carries load) are part of the equilibrium.
+ *
+ * Time step.  The explicit coupling resolves the contact resonance: the wheel (half the
+ * wheelset mass m_w) on the linearized Hertz spring k = dN/ddelta = 1.5 N / delta against the
+ * rail.  The rail's dynamic mass at the contact is 1 / sum phi_n,k^2 over the modes below the
+ * contact frequency (phi_n,k the modal displacement along the contact normal, mass-normalized
+ * modes: a unit force excites mode k with phi_n,k), the modes above it act as a static
+ * compliance sum phi_n,k^2 / omega_k^2 in series with the spring (the mode-acceleration
+ * split, e.g. Craig & Kurdila, Fundamentals of Structural Dynamics 2006, sec. 14.5); the
+ * frequency omega_c = sqrt(k_eff (1/m_w + 1/m_r)) is found by fixed-point iteration.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "wheeltrack_internal.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Stability bounds of the explicit (ABM4 PECE) coupling, measured (docs/theory/
+ * wheeltrack.md): omega_c h on the contact spring, the stiff-mode loop gain, and the creep
+ * damping rate times h. */
+#define BL_WT_STAB 0.3
+#define BL_WT_GAIN 0.5
+#define BL_WT_STAB_CREEP 0.5
+/* Steps per contact period recommended for accuracy. */
+#define BL_WT_STEPS_PER_PERIOD 40.0
+
+static const double ZERO3[3] = {0, 0, 0};
+
+/* Index of the contact carrying the largest N, or -1. */
+static int dominant(const bl_contact_result *r)
+{
+    int b = -1;
+    for (int i = 0; i < r->ncontact; i++)
+        if (b < 0 || r->c[i].N > r->c[b].N) b = i;
+    return b;
+}
+
+/* One static evaluation at height z, roll phi, forward velocity V (global, from the state)
+ * and spin Om about the axle (cold contact searches). */
+static int eval_static(bl_wheeltrack *wt, const double R0[3], double yaw, double z, double phi,
+                       const double V[3], double Om, const double *q, double A[9])
+{
+    double R[3] = {R0[0], R0[1], z}, w[3];
+    bl_rotation_rpy(phi, yaw, 0, A);
+    for (int i = 0; i < 3; i++) w[i] = Om * A[3 * i + 1];
+    for (int k = 0; k < 2; k++) memset(&wt->sd[k].st, 0, sizeof wt->sd[k].st);
+    return bl_wt_eval(wt, 0, R, A, V, w, q, NULL);
+}
+
+/* Moment of the wheel forces about the axle [N m]. */
+static double axle_moment(const bl_wheeltrack *wt, const double A[9])
+{
+    double M = 0;
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i < 3; i++) M += wt->sd[k].res.res.Fw[3 + i] * A[3 * i + 1];
+    return M;
+}
+
+/* Spin for steady rolling at the pose: the longitudinal creep forces' moment about the axle
+ * vanishes (secant iteration; with one contact per wheel this is xi = 0, Omega = V / r). */
+static int solve_spin(bl_wheeltrack *wt, const double R0[3], double yaw, double z, double phi,
+                      const double V[3], const double *q, double *Om, double A[9])
+{
+    double tol = 1e-12 * wt->o.static_load * wt->o.r0;
+    double o0 = *Om, f0 = axle_moment(wt, A), o1 = o0 * (1 + 1e-6) + 1e-9, f1;
+    if (fabs(f0) <= tol) return BL_OK;
+    for (int it = 0; it < 20; it++) {
+        if (it == 19) {                /* o1 not evaluated: keep the last evaluated one */
+            o1 = o0;
+            break;
+        }
+        int st = eval_static(wt, R0, yaw, z, phi, V, o1, q, A);
+        if (st) return st;
+        f1 = axle_moment(wt, A);
+        if (fabs(f1) <= tol || f1 == f0) break;
+        double o2 = o1 - f1 * (o1 - o0) / (f1 - f0);
+        o0 = o1, f0 = f1, o1 = o2;
+    }
+    *Om = o1;
+    return BL_OK;
+}
+
+/* (dz, dphi) from the wanted vertical moves dzk of the two contact points at levers yk. */
+static void split_move(const double dzk[2], const double yk[2], double *dz, double *dphi)
+{
+    double den = yk[0] - yk[1];
+    *dphi = fabs(den) > 1e-6 ? (dzk[0] - dzk[1]) / den : 0;
+    *dz = dzk[0] - yk[0] * *dphi;
+    *dz = fmax(-1e-3, fmin(1e-3, *dz));
+    *dphi = fmax(-1e-3, fmin(1e-3, *dphi));
+}
+
+/* Newton-like Hertz update of z and phi until both wheels carry static_load without a roll
+ * moment.  Returns 0, or an error naming the wheel that finds no rail. */
+static int solve_pose(bl_wheeltrack *wt, const double R0[3], double yaw, const double V[3],
+                      const double *q, double *z, double *phi, double *Om, double A[9])
+{
+    double W = wt->o.static_load, lowered = 0;
+    const double step = 2.5e-4, tol = 1e-11;
+    for (int it = 0; it < 400; it++) {
+        int st = eval_static(wt, R0, yaw, *z, *phi, V, *Om, q, A);
+        if (!st && (wt->sd[0].res.ncontact || wt->sd[1].res.ncontact) && V[0] * V[0] + V[1] * V[1] > 0)
+            st = solve_spin(wt, R0, yaw, *z, *phi, V, q, Om, A);
+        if (st) return st;
+        double Fz[2], yk[2], dzk[2], Mx = 0;
+        int nin = 0;
+        for (int k = 0; k < 2; k++) {
+            const bl_contact_result *r = &wt->sd[k].res.res;
+            Fz[k] = r->Fw[2], Mx += r->Fw[3];
+            int b = dominant(r);
+            yk[k] = b >= 0 ? r->c[b].p_w[1] - R0[1] : (k == BL_WT_RIGHT ? -1 : 1) * wt->o.wheel_offset;
+            nin += b >= 0;
+        }
+        if (nin == 2 && fabs(Fz[0] + Fz[1] - W) <= tol * W &&
+            fabs(Mx) <= tol * W * wt->o.wheel_offset)
+            return BL_OK;
+        if (nin == 0) {
+            *z -= step, lowered += step;
+            if (lowered > 0.04) {
+                int k = wt->sd[0].res.res.status == 2 ? 0 : 1;
+                return bl_ctx_error(wt->ctx, BL_EINVAL, "wheelset '%s': the %s wheel is off "
+                                    "the rails at x = %g m, y = %g m (no rail below it within "
+                                    "%g mm of the nominal height %g m; rails at y = %g and %g "
+                                    "m)", wt->name, bl_wt_side_name(k), R0[0], R0[1],
+                                    40.0, wt->sd[k].rail->Z0 + wt->o.r0,
+                                    wt->sd[0].rail->Y0, wt->sd[1].rail->Y0);
+            }
+            continue;
+        }
+        /* loads that cancel the roll moment: y_R W_R + y_L W_L = -(Mx - sum y_k F_k) */
+        double Mlat = Mx - yk[0] * Fz[0] - yk[1] * Fz[1];
+        double WR = (-Mlat - yk[1] * W) / (yk[0] - yk[1]);
+        WR = fmax(0.02 * W, fmin(0.98 * W, WR));
+        double Wk[2] = {WR, W - WR};
+        for (int k = 0; k < 2; k++) {
+            const bl_contact_result *r = &wt->sd[k].res.res;
+            int b = dominant(r);
+            if (b < 0 || !(Fz[k] > 0)) {
+                dzk[k] = -step;
+                continue;
+            }
+            double d = r->c[b].delta, nz = fmax(0.2, r->c[b].n[2]);
+            dzk[k] = -(d * pow(Wk[k] / Fz[k], 2.0 / 3.0) - d) / nz;
+        }
+        double dz, dphi;
+        split_move(dzk, yk, &dz, &dphi);
+        *z += dz, *phi += dphi;
+    }
+    return bl_ctx_error(wt->ctx, BL_EDIVERGE, "wheelset '%s': no static equilibrium on the "
+                        "rails found at x = %g m (sum N = %g N, static_load %g N)", wt->name,
+                        R0[0], wt->sd[0].res.N + wt->sd[1].res.N, W);
+}
+
+int bl_wheeltrack_statics(bl_wheeltrack *wt, bl_mbs *s, const double *q, double *Q)
+{
+    if (!s->ready)
+        return bl_ctx_error(wt->ctx, BL_ESTATE, "wheelset '%s': static start before "
+                            "bl_mbs_init", wt->name);
+    bl_body *b = &s->bodies[wt->body];
+    double *yq = s->y + b->iq, *yv = s->y + s->nq + b->iv;
+    double A[9], Aw[9];
+    bl_quat_to_mat(yq + 3, A);
+    double yaw = atan2(-A[1], A[4]), R[3] = {yq[0], yq[1], yq[2]};
+    double z = wt->have_static ? wt->z_eq
+                               : 0.5 * (wt->sd[0].rail->Z0 + wt->sd[1].rail->Z0) + wt->o.r0 + 5e-3;
+    double phi = wt->have_static ? wt->roll_eq : 0;
+    /* forward velocity as given; spin started at rolling on r0, then solved */
+    double V[3] = {yv[0], yv[1], 0};
+    bl_rotation_rpy(phi, yaw, 0, A);
+    bl_wt_wheel_frame(A, Aw);
+    double Om = wt->have_static ? wt->spin_eq : (V[0] * Aw[0] + V[1] * Aw[3]) / wt->o.r0;
+    int st = solve_pose(wt, R, yaw, V, q, &z, &phi, &Om, A);
+    if (st) return st;
+    /* the state: pose, no vertical/roll rates, spin of steady rolling */
+    yq[2] = z;
+    bl_quat_from_mat(A, yq + 3);
+    yv[2] = 0;
+    yv[3] = 0, yv[4] = Om, yv[5] = 0;
+    wt->spin_eq = Om;
+    wt->z_eq = z, wt->roll_eq = phi, wt->ys = R[1], wt->have_static = 1;
+    for (int k = 0; k < 2; k++) wt->zs[k] = z + A[7] * (k == BL_WT_RIGHT ? -1 : 1) * wt->o.wheel_offset;
+    if (!Q || !wt->m) return BL_OK;
+    for (int k = 0; k < 2; k++) {
+        const bl_contact_result *r = &wt->sd[k].res.res;
+        for (int i = 0; i < r->ncontact; i++) {
+            const bl_contact_point *c = &r->c[i];
+            double Fr[3] = {-c->F[0], -c->F[1], -c->F[2]}, Mr[3] = {-c->M[0], -c->M[1], -c->M[2]};
+            if (bl_wt_rail_modal(wt, &wt->sd[k], c->x, c->s_r, Fr, Mr, Q))
+                return bl_ctx_error(wt->ctx, BL_EINVAL, "wheelset '%s': contact outside the "
+                                    "rail", wt->name);
+        }
+    }
+    return BL_OK;
+}
+
+int bl_wheeltrack_equilibrium(bl_wheeltrack **wts, int n, bl_mbs *s, const double *Qextra)
+{
+    if (n < 1) return BL_OK;
+    bl_ctx *ctx = wts[0]->ctx;
+    int track = wts[0]->track, m = wts[0]->m, st = BL_OK;
+    for (int i = 1; i < n; i++)
+        if (wts[i]->track != track)
+            return bl_ctx_error(ctx, BL_EINVAL, "wheelsets '%s' and '%s' are on different "
+                                "track bodies", wts[0]->name, wts[i]->name);
+    if (!s->ready && (st = bl_mbs_init(s))) return st;
+    if (track <= 0 || m == 0) {
+        for (int i = 0; i < n && !st; i++) st = bl_wheeltrack_statics(wts[i], s, NULL, NULL);
+    } else {
+        const double *w2 = s->bodies[track].ffr->omega2;
+        for (int k = 0; k < m; k++)
+            if (!(w2[k] > 0))
+                return bl_ctx_error(ctx, BL_EINVAL, "track mode %d has omega = 0: the track "
+                                    "has a free rigid-body motion, no static start", k + 1);
+        double *q = bl_calloc(ctx, 2 * (size_t)m, sizeof(double)), *Q = q + m;
+        if (!q) return BL_ENOMEM;
+        int conv = 0, it;
+        for (it = 0; it < 100 && !st && !conv; it++) {
+            for (int k = 0; k < m; k++) Q[k] = Qextra ? Qextra[k] : 0;
+            for (int i = 0; i < n && !st; i++) st = bl_wheeltrack_statics(wts[i], s, q, Q);
+            double dmax = 0, qmax = 0;
+            for (int k = 0; k < m && !st; k++) {
+                double qn = Q[k] / w2[k];
+                dmax = fmax(dmax, fabs(qn - q[k]));
+                qmax = fmax(qmax, fabs(qn));
+                q[k] = qn;
+            }
+            conv = dmax <= 1e-9 * qmax;
+        }
+        if (!st && !conv)
+            st = bl_ctx_error(ctx, BL_EDIVERGE, "static start of the wheelsets on the track: "
+                              "no convergence in %d passes", it);
+        if (!st) {
+            double *qd, *qs = bl_mbs_modal_q(s, track, &qd);
+            memcpy(qs, q, (size_t)m * sizeof(double));
+            memset(qd, 0, (size_t)m * sizeof(double));
+            bl_ctx_stat_set(ctx, "wheeltrack.static_passes", it);
+        }
+        bl_free(ctx, q);
+    }
+    if (st) return st;
+    bl_mbs_state_changed(s);
+    for (int i = 0; i < n && !st; i++) st = bl_wheeltrack_update(wts[i], s);
+    return st;
+}
+
+/* Loop gain of the stiff modes at step h: modes with omega_k h > 1 respond within a step
+ * quasi-statically, closing an explicit algebraic loop contact force -> rail displacement ->
+ * penetration of gain k_c sum phi_n,k^2 / omega_k^2 (it diverges when the gain exceeds ~1). */
+static double stiff_gain(const double *g, const double *w2, int m, double kc, double h)
+{
+    double c = 0;
+    for (int j = 0; j < m; j++)
+        if (w2[j] * h * h > 1) c += g[j] * g[j] / w2[j];
+    return kc * c;
+}
+
+/* Time-step figures of wheel k at its last evaluation: the contact frequency *om (0 if not in
+ * contact) and the largest stable step *hmax. */
+static void wheel_dt(bl_wheeltrack *wt, bl_mbs *s, int k, double *om, double *hmax)
+{
+    wt_side *sd = &wt->sd[k];
+    *om = 0, *hmax = INFINITY;
+    int b = dominant(&sd->res.res);
+    if (b < 0) return;
+    const bl_contact_point *c = &sd->res.res.c[b];
+    if (!(c->delta > 0) || !(c->N > 0)) return;
+    double kc = 1.5 * c->N / c->delta, mw = 0.5 * wt->mass;
+    /* creep damping: d F / d v = f11 / V (Kalker's linear theory), faded below v_creep */
+    double V = fabs(bl_dot3(sd->wheel.Rd, c->t1)), rate = 0;
+    bl_kalker kk;
+    if (V > 0 && bl_kalker_coeffs(NULL, c->hertz.a / c->hertz.b, wt->o.contact.nu, &kk) == 0) {
+        double G = wt->o.contact.E / (2 * (1 + wt->o.contact.nu));
+        rate = G * c->hertz.a * c->hertz.b * kk.C11 / (fmax(V, wt->o.v_creep) * mw);
+    }
+    if (rate > 0) *hmax = BL_WT_STAB_CREEP / rate;
+    if (!wt->m || !sd->phi) {
+        *om = sqrt(kc / mw);
+        *hmax = fmin(*hmax, BL_WT_STAB / *om);
+        return;
+    }
+    const double *w2 = s->bodies[wt->track].ffr->omega2;
+    double *g = wt->Qm;
+    memset(g, 0, (size_t)wt->m * sizeof(double));
+    if (bl_wt_rail_modal(wt, sd, c->x, c->s_r, c->n, ZERO3, g)) return;
+    /* the highest fixed point of omega = sqrt(k_eff(omega) (1/m_w + 1/m_r(omega))), from
+     * above (all modes as mass): the map is monotone, so the iteration decreases to it */
+    double o = 0;
+    for (int j = 0; j < wt->m; j++) o += g[j] * g[j];
+    o = sqrt(kc * (1.0 / mw + o));
+    for (int it = 0; it < 200; it++) {
+        double inv_mr = 0, cqs = 0;
+        for (int j = 0; j < wt->m; j++) {
+            double g2 = g[j] * g[j];
+            if (w2[j] < o * o) inv_mr += g2;
+            else cqs += g2 / w2[j];
+        }
+        double on = sqrt(1.0 / (1.0 / kc + cqs) * (1.0 / mw + inv_mr));
+        if (!(on < o * (1 - 1e-12))) break;
+        o = on;
+    }
+    *om = o;
+    double h = fmin(*hmax, BL_WT_STAB / o);
+    while (stiff_gain(g, w2, wt->m, kc, h) > BL_WT_GAIN && h > 1e-9) h /= 1.1;
+    *hmax = h;
+}
+
+int bl_wheeltrack_dt(bl_wheeltrack *wt, bl_mbs *s, double *dt_rec, double *dt_max,
+                     double *omega_c)
+{
+    double om = 0, hm = INFINITY;
+    for (int k = 0; k < 2; k++) {
+        double o, h;
+        wheel_dt(wt, s, k, &o, &h);
+        om = fmax(om, o), hm = fmin(hm, h);
+    }
+    if (!(om > 0))
+        return bl_ctx_error(wt->ctx, BL_ESTATE, "wheelset '%s': no wheel in contact: the time "
+                            "step cannot be derived (do the static start first)", wt->name);
+    if (dt_rec) *dt_rec = fmin(2 * M_PI / om / BL_WT_STEPS_PER_PERIOD, 0.5 * hm);
+    if (dt_max) *dt_max = hm;
+    if (omega_c) *omega_c = om;
+    return BL_OK;
+}
+
+int bl_wheeltrack_check_dt(bl_wheeltrack *wt, bl_mbs *s, double dt)
+{
+    double rec, mx, om;
+    int st = bl_wheeltrack_dt(wt, s, &rec, &mx, &om);
+    if (st) return st;
+    if (dt > mx)
+        return bl_ctx_error(wt->ctx, BL_EINVAL, "dt = %g s is above the stability limit %.3g s "
+                            "of the wheel/rail contact of wheelset '%s' (contact frequency "
+                            "%.0f Hz): use dt <= %.3g s (recommended)", dt, mx, wt->name,
+                            om / (2 * M_PI), rec);
+    if (dt > rec)
+        return bl_ctx_error(wt->ctx, 1, "warning: dt = %g s is larger than the %.3g s "
+                            "recommended for the wheel/rail contact of wheelset '%s' (contact "
+                            "frequency %.0f Hz, %g steps per period): contact forces will be "
+                            "inaccurate", dt, rec, wt->name, om / (2 * M_PI),
+                            BL_WT_STEPS_PER_PERIOD);
+    return BL_OK;
+}
