@@ -14,6 +14,7 @@
 #include "modes.h"
 #include "modes_rows.h"
 #include "sim.h"
+#include "sim_direct.h"
 #include "sim_lua.h"
 
 #define SIM_T "ballast.Simulation"
@@ -22,7 +23,7 @@ static const char *const FN = "ballast.simulation";
 static lsim *checksim(lua_State *L, int idx)
 {
     lsim *u = luaL_checkudata(L, idx, SIM_T);
-    if (!u->s) luaL_error(L, "ballast.Simulation: empty object");
+    if (!u->s && !u->d) luaL_error(L, "ballast.Simulation: empty object");
     return u;
 }
 
@@ -30,6 +31,7 @@ static int sim_gc(lua_State *L)
 {
     lsim *u = luaL_checkudata(L, 1, SIM_T);
     bl_sim_free(&u->s);
+    bl_direct_free(&u->d);
     return 0;
 }
 
@@ -224,20 +226,71 @@ static int collect_probes(lua_State *L, lsim_nodes *nb, int nnodes, const char *
     return n;
 }
 
+/* run length, step and sampling from the parameter table (index 1) */
+static void run_opts(lua_State *L, lsim *u, double lead_speed, bl_sim_opts *o)
+{
+    double t_end = bl_lua_optnumber_field(L, 1, FN, "t_end", -1);
+    double dist = bl_lua_optnumber_field(L, 1, FN, "distance", -1);
+    if (t_end >= 0 && dist >= 0) luaL_error(L, "%s: give 't_end' or 'distance', not both", FN);
+    if (dist >= 0) {
+        if (!(lead_speed > 0)) luaL_error(L, "%s: distance needs a first vehicle with speed > 0", FN);
+        t_end = dist / lead_speed;
+    }
+    u->t_end = t_end;
+    memset(o, 0, sizeof *o);
+    o->dt = bl_lua_optnumber_field(L, 1, FN, "dt", 0);
+    o->every = bl_lua_optnumber_field(L, 1, FN, "every", 0);
+    o->quiet = !bl_lua_optboolean_field(L, 1, FN, "progress", 1);
+}
+
+/* method = "direct": Newmark on the full FE model (sim_direct.h), moving forces only */
+static int direct_new(lua_State *L, bl_model *model, const lsim_nodes *nb, bl_sim_load *lds,
+                      const int *lfirst, int nl, const char **pnames, int pfirst, int np)
+{
+    bl_ctx *ctx = bl_lua_ctx(L);
+    if (lua_getfield(L, 1, "wheelsets") != LUA_TNIL)
+        luaL_error(L, "%s: method = \"direct\" runs moving forces only (no wheelsets)", FN);
+    lua_pop(L, 1);
+    lsim *u = lua_newuserdatauv(L, sizeof *u, 0);
+    memset(u, 0, sizeof *u);
+    luaL_setmetatable(L, SIM_T);
+    int damping = bl_lua_optboolean_field(L, 1, FN, "damping", 1);
+    if (bl_direct_new(ctx, model, damping, &u->d)) return bl_lua_fail(L, FN);
+    for (int k = 0; k < nl; k++) {
+        lds[k].path = nb->v + lfirst[k];
+        if (bl_direct_add_load(u->d, &lds[k]) < 0) return bl_lua_fail(L, FN);
+    }
+    for (int i = 0; i < np; i++)
+        if (bl_direct_add_probe(u->d, pnames[i], nb->v[pfirst + i]) < 0) return bl_lua_fail(L, FN);
+    run_opts(L, u, nl ? lds[0].speed : 0, &u->o);
+    if (!(u->o.dt > 0)) luaL_error(L, "%s: method = \"direct\" needs 'dt'", FN);
+    return 1;
+}
+
 /* ---- constructor ---------------------------------------------------------------------------- */
 
 static int l_simulation(lua_State *L)
 {
     static const char *const keys[] = { "model", "modes", "layout", "rails", "loads", "wheelsets",
                                         "t_end", "distance", "dt", "every", "probes", "progress",
-                                        NULL };
+                                        "method", "damping", NULL };
+    static const char *const methods[] = { "modal", "direct", NULL };
     bl_lua_checkopts(L, 1, FN, keys);
+    int direct = bl_lua_optenum_field(L, 1, FN, "method", methods, 0) == 1;
     lua_settop(L, 1);
     bl_ctx *ctx = bl_lua_ctx(L);
     if (lua_getfield(L, 1, "model") == LUA_TNIL) luaL_error(L, "%s: missing required field 'model'", FN);
     bl_model *model = bl_lua_checkmodel(L, -1);
-    if (lua_getfield(L, 1, "modes") == LUA_TNIL) luaL_error(L, "%s: missing required field 'modes'", FN);
-    bl_modes *modes = bl_lua_checkmodes(L, -1);
+    bl_modes *modes = NULL;
+    if (lua_getfield(L, 1, "modes") == LUA_TNIL) {
+        if (!direct) luaL_error(L, "%s: missing required field 'modes'", FN);
+    } else if (direct) {
+        luaL_error(L, "%s: method = \"direct\" integrates the full FE model: do not give 'modes'", FN);
+    } else {
+        modes = bl_lua_checkmodes(L, -1);
+    }
+    if (!direct && lua_getfield(L, 1, "damping") != LUA_TNIL)
+        luaL_error(L, "%s: 'damping' is for method = \"direct\" (the modal run takes the modes' damping)", FN);
     lua_settop(L, 1);
     lsim_nodes nb = { 0 };
     lua_newtable(L);
@@ -267,6 +320,7 @@ static int l_simulation(lua_State *L)
     int np = collect_probes(L, &nb, model->nnodes, &pnames);
     int pnames_idx = lua_gettop(L);
     if (nb.n == 0) luaL_error(L, "%s: nothing to run: give loads, wheelsets or probes", FN);
+    if (direct) return direct_new(L, model, &nb, lds, lfirst, nl, pnames, pfirst, np);
     /* the adapter: rows of all these nodes in one pass */
     bl_modes_rows *rows = NULL;
     if (bl_modes_rows_from_model(ctx, modes, model, nb.v, nb.n, 0, &rows))
@@ -287,20 +341,8 @@ static int l_simulation(lua_State *L)
         if (bl_sim_add_probe(u->s, pnames[i], pfirst + i) < 0) return bl_lua_fail(L, FN);
     (void)pnames_idx;
     if (bl_lua_sim_wheelsets(L, u, rails)) return bl_lua_fail(L, FN);
-    /* run length and steps */
-    double t_end = bl_lua_optnumber_field(L, 1, FN, "t_end", -1);
-    double dist = bl_lua_optnumber_field(L, 1, FN, "distance", -1);
-    if (t_end >= 0 && dist >= 0) luaL_error(L, "%s: give 't_end' or 'distance', not both", FN);
-    if (dist >= 0) {
-        double v = bl_sim_lead_speed(u->s);
-        if (!(v > 0)) luaL_error(L, "%s: distance needs a first vehicle with speed > 0", FN);
-        t_end = dist / v;
-    }
-    u->t_end = t_end;
-    bl_sim_opts o = { 0 };
-    o.dt = bl_lua_optnumber_field(L, 1, FN, "dt", 0);
-    o.every = bl_lua_optnumber_field(L, 1, FN, "every", 0);
-    o.quiet = !bl_lua_optboolean_field(L, 1, FN, "progress", 1);
+    bl_sim_opts o;
+    run_opts(L, u, bl_sim_lead_speed(u->s), &o);
     if (bl_sim_init(u->s, &o)) return bl_lua_fail(L, FN);
     return 1;
 }
@@ -311,7 +353,8 @@ static int hist_write_csv(lua_State *L)
 {
     lsim *u = checksim(L, lua_upvalueindex(1));
     const char *path = luaL_checkstring(L, 2);
-    if (bl_hist_write_csv(bl_sim_history(u->s), path)) return bl_lua_fail(L, "history:write_csv");
+    if (bl_hist_write_csv(u->s ? bl_sim_history(u->s) : bl_direct_history(u->d), path))
+        return bl_lua_fail(L, "history:write_csv");
     lua_settop(L, 1);
     return 1;
 }
@@ -348,7 +391,8 @@ static const char *descend(lua_State *L, int t, const char *name, char *seg, siz
 
 static void push_history(lua_State *L, int simidx)
 {
-    const bl_hist *h = bl_sim_history(checksim(L, simidx)->s);
+    lsim *u = checksim(L, simidx);
+    const bl_hist *h = u->s ? bl_sim_history(u->s) : bl_direct_history(u->d);
     simidx = lua_absindex(L, simidx);
     lua_newtable(L);
     int t = lua_gettop(L);
@@ -381,21 +425,28 @@ static int m_run(lua_State *L)
     double t_end = luaL_optnumber(L, 2, u->t_end);
     if (!(t_end >= 0)) luaL_error(L, "Simulation:run: no end time: give t_end or distance to "
                                   "ballast.simulation, or sim:run(t_end)");
-    int st = bl_sim_run(u->s, t_end);
+    int st = u->s ? bl_sim_run(u->s, t_end) : bl_direct_run(u->d, &u->o, t_end);
     if (st && st != BL_EINTR) return bl_lua_fail(L, "Simulation:run");
     push_history(L, 1);
     if (st == BL_EINTR) {
         fprintf(stderr, "ballast.simulation: %s at t = %.6g s; history kept\n",
-                bl_ctx_message(bl_lua_ctx(L)), bl_sim_time(u->s));
+                bl_ctx_message(bl_lua_ctx(L)), u->s ? bl_sim_time(u->s) : bl_direct_time(u->d));
         lua_pushboolean(L, 1);
         lua_setfield(L, -2, "interrupted");
     }
     return 1;
 }
 
-static int m_step(lua_State *L)
+static lsim *checkmodal(lua_State *L, const char *fn)
 {
     lsim *u = checksim(L, 1);
+    if (!u->s) luaL_error(L, "%s: not available for method = \"direct\"", fn);
+    return u;
+}
+
+static int m_step(lua_State *L)
+{
+    lsim *u = checkmodal(L, "Simulation:step");
     lua_Integer n = luaL_optinteger(L, 2, 1);
     if (n < 0) luaL_error(L, "Simulation:step: n must be >= 0");
     if (bl_sim_step(u->s, (int)n)) return bl_lua_fail(L, "Simulation:step");
@@ -405,7 +456,8 @@ static int m_step(lua_State *L)
 
 static int m_time(lua_State *L)
 {
-    lua_pushnumber(L, bl_sim_time(checksim(L, 1)->s));
+    lsim *u = checksim(L, 1);
+    lua_pushnumber(L, u->s ? bl_sim_time(u->s) : bl_direct_time(u->d));
     return 1;
 }
 
@@ -425,7 +477,7 @@ static void push_vec(lua_State *L, const double *v, int n)
 /* sim:state() -> { t, q, qdot, energy = {...}, loads = { {x, u, force, z_mass, z_osc} } } */
 static int m_state(lua_State *L)
 {
-    lsim *u = checksim(L, 1);
+    lsim *u = checkmodal(L, "Simulation:state");
     bl_sim *s = u->s;
     int n = bl_sim_rows(s)->ncols;
     const double *qd, *q = bl_sim_q(s, &qd);
@@ -461,6 +513,10 @@ static int m_state(lua_State *L)
 static int sim_tostring(lua_State *L)
 {
     lsim *u = checksim(L, 1);
+    if (!u->s) {
+        lua_pushfstring(L, "Simulation (direct full-FE Newmark): t = %f s", bl_direct_time(u->d));
+        return 1;
+    }
     const bl_modes_rows *r = bl_sim_rows(u->s);
     lua_pushfstring(L, "Simulation: t = %f s, %d track nodes x %d modal columns (%d static "
                     "corrections)", bl_sim_time(u->s), r->nnodes, r->ncols, r->nenrich);

@@ -7,8 +7,11 @@
 #include "bl_lua.h"
 #include "sim.h"
 
+struct bl_direct;
 typedef struct lsim {
-    bl_sim *s;
+    bl_sim *s;               /* modal run, or */
+    struct bl_direct *d;     /* method = "direct" */
+    bl_sim_opts o;           /* direct: dt, every, quiet */
     double t_end;            /* from t_end or distance (< 0: none) */
 } lsim;
 
