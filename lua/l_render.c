@@ -1,6 +1,10 @@
 /*
- * l_render.c -- Lua binding of the renderer: ballast.render, ballast.render_sequence
- * (docs/api/render.md); ballast.plot and ballast.read_png are in l_render_plot.c.
+ * l_render.c -- Lua binding of the renderer: ballast.render and the frame reader shared
+ * with ballast.render_sequence (l_render_seq.c) (docs/api/render.md); ballast.plot and
+ * ballast.read_png are in l_render_plot.c.  A frame explains itself by default: the
+ * colour bar names the field's unit, the caption names the magnification, an axes triad
+ * and a scale bar sit under the model, and the camera frames the flexible part; a mode
+ * shape is magnified automatically (AUTO_FRACTION of the model size).
  *
  * Everything read from Lua (fields, displacements, series) is copied into buffers owned
  * by Lua userdata, and the C objects that need freeing (scene, images) live in a
@@ -73,7 +77,7 @@ double *bl_lr_doubles(lua_State *L, size_t n)
     return lua_newuserdatauv(L, (n ? n : 1) * sizeof(double), 0);
 }
 
-static bl_renderer *get_renderer(lua_State *L, const char *fn)
+bl_renderer *bl_lr_renderer(lua_State *L, const char *fn)
 {
     if (lua_getfield(L, LUA_REGISTRYINDEX, RENDERER_KEY) == LUA_TUSERDATA) {
         bl_lr_box *b = lua_touserdata(L, -1);
@@ -249,14 +253,6 @@ void bl_lr_read_vec(lua_State *L, int idx, const char *fn, const char *what, int
 static const char *const builtin_fields[] = {"ux", "uy", "uz", "umag", "x", "y", "z", "part",
                                              NULL};
 
-typedef struct fieldv {
-    double *v;
-    int n, loc;
-    int ncat;                 /* categorical (parts): number of categories */
-    const char **names;       /* their names (Lua-owned buffer; strings owned by the model) */
-    const char *label, *units;
-} fieldv;
-
 static int builtin_index(const char *name)
 {
     for (int i = 0; builtin_fields[i]; i++)
@@ -266,7 +262,7 @@ static int builtin_index(const char *name)
 
 /* Built-in field `k` -> pushed values. */
 static void builtin_field(lua_State *L, const char *fn, int k, const bl_model *m,
-                          const double *u, fieldv *f)
+                          const double *u, bl_lr_field *f)
 {
     int nn = m->nnodes;
     if (k <= 3 && !u) luaL_error(L, "%s: field '%s' needs deform = (a displacement field)", fn,
@@ -292,12 +288,49 @@ static void builtin_field(lua_State *L, const char *fn, int k, const bl_model *m
     f->n = nn;
     f->loc = BL_LOC_NODE;
     f->units = "m";
+    f->displacement = k <= 3;
+    if (k == 3) f->label = "|u|";
+}
+
+/* Units of the fields result objects name (StaticResult:field, Model:stresses keys), for
+ * the colour bar of field = "<name>" resolved through deform:field(name). */
+static const char *named_field_units(const char *name)
+{
+    static const char *const tab[][2] = {
+        {"ux", "m"},   {"uy", "m"},   {"uz", "m"},   {"umag", "m"}, {"rx", "rad"},
+        {"ry", "rad"}, {"rz", "rad"}, {"fx", "N"},   {"fy", "N"},   {"fz", "N"},
+        {"mx", "N m"}, {"my", "N m"}, {"mz", "N m"}, {"sxx", "Pa"}, {"syy", "Pa"},
+        {"szz", "Pa"}, {"sxy", "Pa"}, {"syz", "Pa"}, {"szx", "Pa"}, {"vm", "Pa"},
+        {"exx", "-"},  {"eyy", "-"},  {"ezz", "-"},  {"gxy", "-"},  {"gyz", "-"},
+        {"gzx", "-"}};
+    for (size_t i = 0; i < sizeof tab / sizeof tab[0]; i++)
+        if (strcmp(name, tab[i][0]) == 0) return tab[i][1];
+    return NULL;
+}
+
+/* The unit of a field multiplied by fs for display: an SI prefix when fs is 10^(3k) and
+ * the unit takes one ("m" x 1000 -> "mm", "Pa" x 1e-6 -> "MPa"), else "<unit> x fs". */
+static void scaled_units(const char *unit, double fs, char *buf, size_t n)
+{
+    static const struct { double f; const char *p; } pre[] = {
+        {1e9, "n"}, {1e6, "\xc2\xb5"}, {1e3, "m"}, {1e-3, "k"}, {1e-6, "M"}, {1e-9, "G"}};
+    if (fs == 1) {
+        snprintf(buf, n, "%s", unit);
+        return;
+    }
+    int prefixable = strcmp(unit, "m") == 0 || strcmp(unit, "Pa") == 0 || strcmp(unit, "N") == 0;
+    for (size_t i = 0; prefixable && i < sizeof pre / sizeof pre[0]; i++)
+        if (fabs(fs / pre[i].f - 1) < 1e-12) {
+            snprintf(buf, n, "%s%s", pre[i].p, unit);
+            return;
+        }
+    snprintf(buf, n, "%s \xc3\x97%g", unit, fs);
 }
 
 /* The field option of the table at opt -> f (values pushed on the stack when present).
  * deform_obj: stack index of the original deform value (for :field(name)) or 0. */
 static void read_field(lua_State *L, int opt, const char *fn, const bl_model *m,
-                       const double *u, int deform_obj, fieldv *f)
+                       const double *u, int deform_obj, bl_lr_field *f)
 {
     memset(f, 0, sizeof *f);
     static const char *const at_names[] = {"node", "element", NULL};
@@ -323,6 +356,7 @@ static void read_field(lua_State *L, int opt, const char *fn, const bl_model *m,
             luaL_error(L, "%s: unknown field '%s' (built-in: ux, uy, uz, umag, x, y, z, part; "
                        "or an array of %d nodal or %d element values)", fn, name, m->nnodes,
                        m->nel);
+        f->units = named_field_units(name);
         lua_getfield(L, deform_obj, "field");
         lua_pushvalue(L, deform_obj);
         lua_pushvalue(L, vidx);
@@ -368,8 +402,10 @@ static void read_camera(lua_State *L, int opt, const char *fn, const bl_model *m
                         const bl_scene *s, const double *u, double scale, bl_camera *c)
 {
     static const char *const keys[] = {"preset", "eye", "target", "up", "perspective",
-                                       "fov_deg", "zoom", "box", "part", "x", "span", NULL};
+                                       "fov_deg", "zoom", "box", "part", "x", "span", "frame",
+                                       NULL};
     static const char *const presets[] = {"iso", "side", "top", "front", "follow", "free", NULL};
+    static const char *const frames[] = {"flexible", "all", NULL};
     bl_camera_default(c);
     int t = lua_getfield(L, opt, "camera");
     int ci = lua_gettop(L);
@@ -408,6 +444,7 @@ static void read_camera(lua_State *L, int opt, const char *fn, const bl_model *m
             if (bl_scene_bbox(s, u, scale, p, c->box)) bl_lua_fail(L, fn);
             c->has_box = 1;
         }
+        c->frame_all = bl_lua_optenum_field(L, ci, fn, "frame", frames, 0);
         c->follow_x = bl_lua_optnumber_field(L, ci, fn, "x", NAN);
         c->follow_span = bl_lua_optnumber_field(L, ci, fn, "span", 6);
     } else if (t != LUA_TNIL) {
@@ -419,21 +456,7 @@ static void read_camera(lua_State *L, int opt, const char *fn, const bl_model *m
 
 /* ---- frame options ----------------------------------------------------------------- */
 
-#define FRAME_KEYS                                                                         \
-    "field", "field_at", "field_scale", "deform", "mode", "amplitude", "scale", "camera",   \
-        "size", "colormap", "range", "symmetric", "edges", "lighting", "beams", "springs", \
-        "colorbar", "label", "units", "title", "time", "speed", "wheel", "annotations",    \
-        "aa", "beam_width", "ghost"
-
 static const char *const render_keys[] = {"model", "out", FRAME_KEYS, NULL};
-
-typedef struct prep {
-    bl_render_opts o;
-    fieldv f;
-    double *u;
-    char annot[BL_RENDER_MAX_ANNOT][128];
-    char label[128];
-} prep;
 
 static void read_size(lua_State *L, int opt, const char *fn, bl_render_opts *o)
 {
@@ -449,7 +472,7 @@ static void read_size(lua_State *L, int opt, const char *fn, bl_render_opts *o)
     lua_pop(L, 1);
 }
 
-static void read_colors(lua_State *L, int opt, const char *fn, prep *P)
+static void read_colors(lua_State *L, int opt, const char *fn, bl_lr_prep *P)
 {
     bl_render_opts *o = &P->o;
     const char *cm = bl_lua_optstring_field(L, opt, fn, "colormap", "viridis");
@@ -474,7 +497,7 @@ static void read_colors(lua_State *L, int opt, const char *fn, prep *P)
     }
 }
 
-static void read_annotations(lua_State *L, int opt, const char *fn, const bl_scene *s, prep *P)
+static void read_annotations(lua_State *L, int opt, const char *fn, const bl_scene *s, bl_lr_prep *P)
 {
     bl_render_opts *o = &P->o;
     o->title = bl_lua_optstring_field(L, opt, fn, "title", NULL);
@@ -518,8 +541,86 @@ static void read_annotations(lua_State *L, int opt, const char *fn, const bl_sce
 }
 
 /* Read all frame options of the table at opt (values pushed stay on the stack). */
-static void prepare(lua_State *L, int opt, const char *fn, const bl_model *m, const bl_scene *s,
-                    prep *P)
+/* scale = "auto": the largest displacement of deform (before amplitude) is drawn at this
+ * fraction of the model size (the largest side of the undeformed default framing box). */
+#define AUTO_FRACTION 0.08
+
+static double max_disp(const double *u, int nn)
+{
+    double a = 0;
+    for (int n = 0; u && n < nn; n++)
+        a = fmax(a, sqrt(u[3 * n] * u[3 * n] + u[3 * n + 1] * u[3 * n + 1] + u[3 * n + 2] * u[3 * n + 2]));
+    return a;
+}
+
+/* The magnification: a number, "auto", or the default (auto for a mode shape, else 1). */
+static double read_scale(lua_State *L, int opt, const char *fn, const bl_scene *s, int is_mode,
+                         double umax, int *is_auto)
+{
+    int t = lua_getfield(L, opt, "scale");
+    double v = 1;
+    *is_auto = t == LUA_TNIL ? is_mode : 0;
+    if (t == LUA_TNUMBER) v = lua_tonumber(L, -1);
+    else if (t == LUA_TSTRING && strcmp(lua_tostring(L, -1), "auto") == 0) *is_auto = 1;
+    else if (t != LUA_TNIL)
+        luaL_error(L, "%s: scale must be a number or \"auto\", got %s", fn, luaL_typename(L, -1));
+    lua_pop(L, 1);
+    if (!isfinite(v)) luaL_error(L, "%s: scale must be finite", fn);
+    if (*is_auto) {
+        double b[6], size = 0;
+        if (bl_scene_bbox_flexible(s, NULL, 1, b)) bl_lua_fail(L, fn);
+        for (int k = 0; k < 3; k++) size = fmax(size, b[k + 3] - b[k]);
+        v = umax > 0 ? AUTO_FRACTION * size / umax : 1;
+    }
+    return v;
+}
+
+/* Label and units of the colour bar.  A mode shape's displacement field (mass-normalised,
+ * in kg^-1/2) is shown divided by the mode's max |u| unless the user names units or a
+ * field_scale; a known field gets its unit, scaled by field_scale ("m" x 1000 -> "mm"). */
+static void field_caption(lua_State *L, int opt, const char *fn, int is_mode, double umax,
+                          double fs, bl_lr_prep *P)
+{
+    bl_render_opts *o = &P->o;
+    const char *lab = bl_lua_optstring_field(L, opt, fn, "label", NULL);
+    const char *units = bl_lua_optstring_field(L, opt, fn, "units", NULL);
+    const char *base = P->f.label ? P->f.label : "";
+    if (is_mode && P->f.displacement && !units && fs == 1 && umax > 0) {
+        for (int i = 0; i < P->f.n; i++) P->f.v[i] /= umax;
+        snprintf(P->label, sizeof P->label, "%s / max|u|", lab ? lab : base);
+        units = "-";
+    } else {
+        snprintf(P->label, sizeof P->label, "%s", lab ? lab : base);
+    }
+    if (units) snprintf(P->units, sizeof P->units, "%s", units);
+    else if (P->f.units) scaled_units(P->f.units, fs, P->units, sizeof P->units);
+    else if (P->f.v && !P->f.ncat) snprintf(P->units, sizeof P->units, "?");
+    o->field_label = P->label;
+    o->units = P->units[0] ? P->units : NULL;
+}
+
+/* caption = "text" | false; default: the magnification, with the rule when automatic. */
+static void read_caption(lua_State *L, int opt, const char *fn, bl_lr_prep *P)
+{
+    bl_render_opts *o = &P->o;
+    int t = lua_getfield(L, opt, "caption");
+    if (t == LUA_TSTRING) {
+        snprintf(P->caption, sizeof P->caption, "%s", lua_tostring(L, -1));
+        o->caption = P->caption;
+    } else if (t == LUA_TBOOLEAN && !lua_toboolean(L, -1)) {
+        o->show_scale = 0;
+    } else if (t != LUA_TNIL && !(t == LUA_TBOOLEAN)) {
+        luaL_error(L, "%s: caption must be a string or false, got %s", fn, luaL_typename(L, -1));
+    } else if (P->auto_scale && o->disp) {
+        snprintf(P->caption, sizeof P->caption, "deformation \xc3\x97%.3g (auto: max |u| = %g %% "
+                 "of the model size)", P->scale, 100 * AUTO_FRACTION);
+        o->caption = P->caption;
+    }
+    lua_pop(L, 1);
+}
+
+void bl_lr_prepare(lua_State *L, int opt, const char *fn, const bl_model *m,
+                   const bl_scene *s, bl_lr_prep *P)
 {
     memset(P, 0, sizeof *P);
     bl_render_opts *o = &P->o;
@@ -527,12 +628,13 @@ static void prepare(lua_State *L, int opt, const char *fn, const bl_model *m, co
     read_size(L, opt, fn, o);
     o->aa = (int)bl_lua_optinteger_field(L, opt, fn, "aa", 2);
     if (o->aa < 1 || o->aa > 4) luaL_error(L, "%s: aa = %d must be 1..4", fn, o->aa);
-    o->scale = bl_lua_optnumber_field(L, opt, fn, "scale", 1);
     lua_getfield(L, opt, "deform");
     int dobj = lua_gettop(L);
     lua_pushvalue(L, dobj);
     lua_Integer mode = bl_lua_optinteger_field(L, opt, fn, "mode", 0);
     P->u = read_deform(L, -1, fn, m->nnodes, mode); /* replaces the copy, pushes the values */
+    double umax = max_disp(P->u, m->nnodes);
+    o->scale = P->scale = read_scale(L, opt, fn, s, mode > 0, umax, &P->auto_scale);
     double amp = bl_lua_optnumber_field(L, opt, fn, "amplitude", 1);
     if (!isfinite(amp)) luaL_error(L, "%s: amplitude must be finite", fn);
     if (P->u && amp != 1)
@@ -540,6 +642,7 @@ static void prepare(lua_State *L, int opt, const char *fn, const bl_model *m, co
     o->disp = P->u;
     read_field(L, opt, fn, m, P->u, lua_isnil(L, dobj) ? 0 : dobj, &P->f);
     double fs = bl_lua_optnumber_field(L, opt, fn, "field_scale", 1);
+    if (!isfinite(fs) || fs == 0) luaL_error(L, "%s: field_scale must be finite and non-zero", fn);
     if (P->f.v && fs != 1)
         for (int i = 0; i < P->f.n; i++) P->f.v[i] *= fs;
     o->field = P->f.v;
@@ -547,11 +650,7 @@ static void prepare(lua_State *L, int opt, const char *fn, const bl_model *m, co
     o->field_loc = P->f.loc;
     o->ncat = P->f.ncat;
     o->cat_names = P->f.names;
-    snprintf(P->label, sizeof P->label, "%s",
-             bl_lua_optstring_field(L, opt, fn, "label", P->f.label ? P->f.label : ""));
-    o->field_label = P->label;
-    /* a mode shape is mass-normalised: no unit unless the user names one */
-    o->units = bl_lua_optstring_field(L, opt, fn, "units", fs == 1 && mode < 1 ? P->f.units : NULL);
+    field_caption(L, opt, fn, mode > 0, umax, fs, P);
     read_colors(L, opt, fn, P);
     o->edges = bl_lua_optboolean_field(L, opt, fn, "edges", 1);
     o->ghost = bl_lua_optboolean_field(L, opt, fn, "ghost", 0);
@@ -560,11 +659,15 @@ static void prepare(lua_State *L, int opt, const char *fn, const bl_model *m, co
     o->springs = bl_lua_optboolean_field(L, opt, fn, "springs", 1);
     o->colorbar = bl_lua_optboolean_field(L, opt, fn, "colorbar", 1);
     o->beam_width = bl_lua_optnumber_field(L, opt, fn, "beam_width", 3);
+    o->outlines = bl_lua_optboolean_field(L, opt, fn, "outlines", 0);
+    o->triad = bl_lua_optboolean_field(L, opt, fn, "axes", 1);
+    o->scalebar = bl_lua_optboolean_field(L, opt, fn, "scale_bar", 1);
+    read_caption(L, opt, fn, P);
     read_camera(L, opt, fn, m, s, P->u, o->scale, &o->camera);
     read_annotations(L, opt, fn, s, P);
 }
 
-static bl_scene *model_scene(lua_State *L, int opt, const char *fn, bl_model **mp)
+bl_scene *bl_lr_model_scene(lua_State *L, int opt, const char *fn, bl_model **mp)
 {
     if (lua_getfield(L, opt, "model") == LUA_TNIL) luaL_error(L, "%s: model = is required", fn);
     *mp = bl_lua_checkmodel(L, -1);
@@ -576,7 +679,7 @@ static bl_scene *model_scene(lua_State *L, int opt, const char *fn, bl_model **m
     return s;
 }
 
-static void push_range(lua_State *L, const double r[2])
+void bl_lr_push_range(lua_State *L, const double r[2])
 {
     lua_createtable(L, 2, 0);
     lua_pushnumber(L, r[0]);
@@ -586,30 +689,33 @@ static void push_range(lua_State *L, const double r[2])
 }
 
 /* ballast.render{model=, out=, ...} -> {out=, range={lo, hi}, faces=, width=, height=} */
-static int l_render(lua_State *L)
+/* Push a pixel rectangle {x0, y0, x1, y1} as 1-based inclusive image coordinates (as
+ * Image:pixel takes them), or nothing (returns 0) when it was not drawn. */
+static int push_box(lua_State *L, const int b[4])
 {
-    const char *fn = "ballast.render";
-    bl_lua_checkopts(L, 1, fn, render_keys);
-    const char *out = bl_lua_optstring_field(L, 1, fn, "out", NULL);
-    if (!out || !*out) luaL_error(L, "%s: out = \"file.png\" is required", fn);
-    bl_model *m;
-    bl_scene *s = model_scene(L, 1, fn, &m);
-    prep P;
-    prepare(L, 1, fn, m, s, &P);
-    bl_renderer *r = get_renderer(L, fn);
-    bl_lr_box *ib = bl_lr_push_box(L, bl_lr_free_image);
-    bl_image *img = NULL;
-    double range[2], t0 = bl_time_now();
-    if (bl_render_frame(r, s, &P.o, &img, NULL, range)) bl_lua_fail(L, fn);
-    ib->p = img;
-    double t1 = bl_time_now();
-    if (bl_png_write(bl_lua_ctx(L), img, out)) bl_lua_fail(L, fn);
-    bl_ctx_stat_set(bl_lua_ctx(L), "render_frame_s", t1 - t0);
-    bl_ctx_stat_set(bl_lua_ctx(L), "render_png_s", bl_time_now() - t1);
-    lua_createtable(L, 0, 5);
+    if (b[0] < 0) return 0;
+    lua_createtable(L, 4, 0);
+    int v[4] = {b[0] + 1, b[1] + 1, b[2], b[3]};
+    for (int k = 0; k < 4; k++) {
+        lua_pushinteger(L, v[k]);
+        lua_rawseti(L, -2, k + 1);
+    }
+    return 1;
+}
+
+static void set_box_field(lua_State *L, const char *name, const int b[4])
+{
+    if (push_box(L, b)) lua_setfield(L, -2, name);
+}
+
+/* The result table of ballast.render (see docs/api/render.md). */
+static void push_render_info(lua_State *L, const char *out, const bl_scene *s,
+                             const bl_image *img, const bl_lr_prep *P, const bl_render_info *in)
+{
+    lua_createtable(L, 0, 12);
     lua_pushstring(L, out);
     lua_setfield(L, -2, "out");
-    push_range(L, range);
+    bl_lr_push_range(L, in->range);
     lua_setfield(L, -2, "range");
     lua_pushinteger(L, bl_scene_nfaces(s));
     lua_setfield(L, -2, "faces");
@@ -617,324 +723,69 @@ static int l_render(lua_State *L)
     lua_setfield(L, -2, "width");
     lua_pushinteger(L, img->h);
     lua_setfield(L, -2, "height");
-    return 1;
-}
-
-/* ---- frame sequences --------------------------------------------------------------- */
-
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-static const char *const seq_keys[] = {"model", "out", "frames", "count", "fps", "ffmpeg",
-                                       FRAME_KEYS, NULL};
-static const char *const frame_keys[] = {FRAME_KEYS, NULL};
-
-/* Push the options of frame i (1-based): the outer table's frame keys overlaid with the
- * frame's own table (frames[i] or frames(i)). */
-static void push_frame_table(lua_State *L, int opt, lua_Integer i, const char *fn)
-{
-    lua_newtable(L);
-    int t = lua_gettop(L);
-    for (int k = 0; frame_keys[k]; k++) {
-        lua_getfield(L, opt, frame_keys[k]);
-        lua_setfield(L, t, frame_keys[k]);
+    if (P->o.disp) {
+        lua_pushnumber(L, P->scale);
+        lua_setfield(L, -2, "scale");
     }
-    if (lua_getfield(L, opt, "frames") == LUA_TFUNCTION) {
-        lua_pushinteger(L, i);
-        lua_call(L, 1, 1);
-    } else {
-        lua_geti(L, -1, i);
-        lua_remove(L, -2);
+    lua_pushstring(L, in->caption);
+    lua_setfield(L, -2, "caption");
+    set_box_field(L, "caption_box", in->caption_box);
+    if (in->bar_box[0] >= 0) {
+        lua_createtable(L, 0, 2);
+        lua_pushstring(L, in->bar_caption);
+        lua_setfield(L, -2, "caption");
+        set_box_field(L, "box", in->bar_box);
+        lua_setfield(L, -2, "colorbar");
     }
-    if (!lua_istable(L, -1))
-        luaL_error(L, "%s: frame %d must be a table of frame options, got %s", fn, (int)i,
-                   luaL_typename(L, -1));
-    char what[64];
-    snprintf(what, sizeof what, "%s frame %d", fn, (int)i);
-    bl_lua_checkopts(L, -1, what, frame_keys);
-    lua_pushnil(L);
-    while (lua_next(L, -2)) {
-        lua_pushvalue(L, -2);
-        lua_insert(L, -2);
-        lua_settable(L, t);
+    set_box_field(L, "axes_box", in->triad_box);
+    if (in->scalebar_m > 0) {
+        lua_pushnumber(L, in->scalebar_m);
+        lua_setfield(L, -2, "scale_bar");
+        set_box_field(L, "scale_bar_box", in->scalebar_box);
     }
-    lua_pop(L, 1);
-}
-
-static int find_ffmpeg(void)
-{
-    const char *path = getenv("PATH");
-    if (!path) return 0;
-    char buf[4096];
-    while (*path) {
-        size_t n = strcspn(path, ":");
-        snprintf(buf, sizeof buf, "%.*s/ffmpeg", (int)n, path);
-        if (n && access(buf, X_OK) == 0) return 1;
-        path += n + (path[n] == ':');
-    }
-    return 0;
-}
-
-static int is_video(const char *out)
-{
-    const char *dot = strrchr(out, '.');
-    static const char *const ext[] = {".mp4", ".webm", ".gif", ".mkv", ".avi", NULL};
-    for (int i = 0; dot && ext[i]; i++)
-        if (strcmp(dot, ext[i]) == 0) return 1;
-    return 0;
-}
-
-/* Run ffmpeg on the numbered PNG frames; returns 0 on success. */
-static int run_ffmpeg(const char *prog, const char *pattern, double fps, const char *dest)
-{
-    char rate[32];
-    snprintf(rate, sizeof rate, "%g", fps);
-    int gif = strlen(dest) > 4 && strcmp(dest + strlen(dest) - 4, ".gif") == 0;
-    pid_t pid = fork();
-    if (pid < 0) return -1;
-    if (pid == 0) {
-        if (gif)
-            execlp(prog, "ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i",
-                   pattern, dest, (char *)NULL);
-        else
-            execlp(prog, "ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i",
-                   pattern, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
-                   dest, (char *)NULL);
-        _exit(127);
-    }
-    int status = 0;
-    if (waitpid(pid, &status, 0) < 0) return -1;
-    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
-}
-
-typedef struct seqout {
-    char stem[1024];   /* frames: <stem>_%04d.png */
-    char video[1024];  /* final animation path or "" */
-    char tmpdir[1024]; /* frames directory when encoding */
-    int encode;
-} seqout;
-
-static void seq_paths(lua_State *L, const char *fn, const char *out, const char *prog,
-                      seqout *so)
-{
-    memset(so, 0, sizeof *so);
-    const char *dot = strrchr(out, '.');
-    size_t stem = dot ? (size_t)(dot - out) : strlen(out);
-    if (is_video(out)) {
-        snprintf(so->video, sizeof so->video, "%.1000s", out);
-        if (prog && (strchr(prog, '/') ? access(prog, X_OK) == 0 : find_ffmpeg())) {
-            so->encode = 1;
-            snprintf(so->tmpdir, sizeof so->tmpdir, "%.990s.frames-%ld", out, (long)getpid());
-            if (mkdir(so->tmpdir, 0755) != 0)
-                luaL_error(L, "%s: cannot create the frame directory '%s'", fn, so->tmpdir);
-            snprintf(so->stem, sizeof so->stem, "%.1000s/frame", so->tmpdir);
-            return;
+    set_box_field(L, "viewport", in->viewport);
+    lua_createtable(L, 2, 0);
+    for (int c = 0; c < 2; c++) {
+        lua_createtable(L, 3, 0);
+        for (int k = 0; k < 3; k++) {
+            lua_pushnumber(L, in->frame[3 * c + k]);
+            lua_rawseti(L, -2, k + 1);
         }
-    } else if (!dot || strcmp(dot, ".png") != 0) {
-        luaL_error(L, "%s: out = '%s' must end in .png (numbered frames) or .mp4, .webm, .gif, "
-                   ".mkv, .avi (an animation)", fn, out);
+        lua_rawseti(L, -2, c + 1);
     }
-    snprintf(so->stem, sizeof so->stem, "%.*s", (int)(stem < 1000 ? stem : 1000), out);
+    lua_setfield(L, -2, "frame");
 }
 
-static void frame_path(const seqout *so, lua_Integer i, char *buf, size_t n)
+/* ballast.render{model=, out=, ...} -> info (docs/api/render.md) */
+static int l_render(lua_State *L)
 {
-    snprintf(buf, n, "%s_%04d.png", so->stem, (int)i);
-}
-
-static void remove_frames(const seqout *so, lua_Integer upto)
-{
-    char p[2200];
-    for (lua_Integer i = 1; i <= upto; i++) {
-        frame_path(so, i, p, sizeof p);
-        remove(p);
-    }
-    if (so->tmpdir[0]) rmdir(so->tmpdir);
-}
-
-/* First pass: the union of the frames' colour ranges. */
-static void sequence_range(lua_State *L, const char *fn, const bl_model *m, const bl_scene *s,
-                           lua_Integer count, double range[2], int *has_field)
-{
-    range[0] = 1e300;
-    range[1] = -1e300;
-    *has_field = 0;
-    for (lua_Integer i = 1; i <= count; i++) {
-        int top = lua_gettop(L);
-        push_frame_table(L, 1, i, fn);
-        prep P;
-        prepare(L, lua_gettop(L), fn, m, s, &P);
-        if (P.o.field) {
-            double r[2];
-            bl_render_field_range(s, &P.o, r);
-            range[0] = fmin(range[0], r[0]);
-            range[1] = fmax(range[1], r[1]);
-            *has_field = 1;
-        }
-        lua_settop(L, top);
-    }
-    if (bl_lua_optboolean_field(L, 1, fn, "symmetric", 0)) {
-        double a = fmax(fabs(range[0]), fabs(range[1]));
-        range[0] = -a;
-        range[1] = a;
-    }
-}
-
-static lua_Integer sequence_count(lua_State *L, const char *fn)
-{
-    int t = lua_getfield(L, 1, "frames");
-    lua_Integer count = 0;
-    if (t == LUA_TTABLE) count = luaL_len(L, -1);
-    else if (t == LUA_TFUNCTION) count = bl_lua_optinteger_field(L, 1, fn, "count", 0);
-    else luaL_error(L, "%s: frames = must be a list of frame tables or a function(i)", fn);
-    lua_pop(L, 1);
-    if (count < 1) luaL_error(L, "%s: no frames (frames is empty or count < 1)", fn);
-    return count;
-}
-
-/* Render every frame to its PNG, with a progress bar; returns the frame paths table. */
-typedef struct seqjob {
-    const char *fn;
-    const bl_model *m;
-    const bl_scene *s;
-    lua_Integer count;
-    const double *range;
-    int fixed;
-    const seqout *so;
-} seqjob;
-
-static void render_frames(lua_State *L, int opt, const seqjob *j)
-{
-    const char *fn = j->fn;
-    const bl_model *m = j->m;
-    const bl_scene *s = j->s;
-    lua_Integer count = j->count;
-    const double *range = j->range;
-    int fixed = j->fixed;
-    const seqout *so = j->so;
-    bl_ctx *ctx = bl_lua_ctx(L);
-    bl_renderer *r = get_renderer(L, fn);
-    lua_createtable(L, (int)count, 0);
-    int paths = lua_gettop(L);
-    bl_progress pr;
-    bl_progress_begin(&pr, ctx, NULL, "render frames", (double)count, "frames");
-    for (lua_Integer i = 1; i <= count; i++) {
-        int top = lua_gettop(L);
-        push_frame_table(L, opt, i, fn);
-        prep P;
-        prepare(L, lua_gettop(L), fn, m, s, &P);
-        if (fixed && P.o.field && !P.o.fixed_range) {
-            P.o.fixed_range = 1;
-            P.o.vmin = range[0];
-            P.o.vmax = range[1];
-        }
-        char path[2200];
-        frame_path(so, i, path, sizeof path);
-        int st = bl_render_png(r, s, &P.o, path);
-        if (!st) st = bl_progress_update(&pr, (double)i);
-        if (st) {
-            bl_progress_end(&pr);
-            if (so->encode) remove_frames(so, i);
-            bl_ctx_wrap(ctx, "frame %d: ", (int)i);
-            bl_lua_fail(L, fn);
-        }
-        lua_settop(L, top);
-        lua_pushstring(L, path);
-        lua_rawseti(L, paths, i);
-    }
-    bl_progress_end(&pr);
-}
-
-/* ffmpeg option: true (default) = the one on PATH if any, false = PNG frames (NULL),
- * "path" = that encoder (must be executable). */
-static const char *read_encoder(lua_State *L, const char *fn)
-{
-    const char *prog = "ffmpeg";
-    int ft = lua_getfield(L, 1, "ffmpeg");
-    if (ft == LUA_TSTRING) {
-        prog = lua_tostring(L, -1);
-        if (access(prog, X_OK) != 0)
-            luaL_error(L, "%s: ffmpeg = '%s' is not an executable file", fn, prog);
-    } else if (ft == LUA_TBOOLEAN) {
-        if (!lua_toboolean(L, -1)) prog = NULL;
-    } else if (ft != LUA_TNIL) {
-        luaL_error(L, "%s: ffmpeg must be a boolean or the encoder's path, got %s", fn,
-                   luaL_typename(L, -1));
-    }
-    lua_pop(L, 1); /* a string stays referenced by the options table */
-    return prog;
-}
-
-/* render_frames under lua_pcall: (job, options) -> frame paths */
-static int render_frames_protected(lua_State *L)
-{
-    const seqjob *j = lua_touserdata(L, 1);
-    render_frames(L, 2, j);
-    return 1;
-}
-
-/* ballast.render_sequence{model=, frames=, out=, ...} -> {frames=, animation=, range=} */
-static int l_render_sequence(lua_State *L)
-{
-    const char *fn = "ballast.render_sequence";
-    bl_lua_checkopts(L, 1, fn, seq_keys);
+    const char *fn = "ballast.render";
+    bl_lua_checkopts(L, 1, fn, render_keys);
     const char *out = bl_lua_optstring_field(L, 1, fn, "out", NULL);
-    if (!out || !*out) luaL_error(L, "%s: out = \"name.png\" or \"name.mp4\" is required", fn);
-    double fps = bl_lua_optnumber_field(L, 1, fn, "fps", 25);
-    if (!(fps > 0 && fps <= 240)) bl_lr_errorf(L, "%s: fps = %g must be in (0, 240]", fn, fps);
-    const char *prog = read_encoder(L, fn);
-    lua_Integer count = sequence_count(L, fn);
+    if (!out || !*out) luaL_error(L, "%s: out = \"file.png\" is required", fn);
     bl_model *m;
-    bl_scene *s = model_scene(L, 1, fn, &m);
-    double range[2] = {0, 1};
-    int has_field = 0, fixed = lua_getfield(L, 1, "range") == LUA_TNIL;
-    lua_pop(L, 1);
-    if (fixed) sequence_range(L, fn, m, s, count, range, &has_field);
-    fixed = fixed && has_field;
-    seqout so;
-    seq_paths(L, fn, out, prog, &so);
-    /* frames under pcall, so that an error in a frame (a bad field, a failing frames(i))
-     * removes the temporary frame directory of an animation before it propagates */
-    seqjob job = {fn, m, s, count, range, fixed, &so};
-    lua_pushcfunction(L, render_frames_protected);
-    lua_pushlightuserdata(L, &job);
-    lua_pushvalue(L, 1);
-    if (lua_pcall(L, 2, 1, 0) != LUA_OK) {
-        if (so.encode) remove_frames(&so, count);
-        return lua_error(L);
-    }
-    int paths = lua_gettop(L);
-    lua_createtable(L, 0, 4);
-    if (so.encode) {
-        char tmp[2300], pattern[2200];
-        const char *dot = strrchr(so.video, '.');
-        snprintf(tmp, sizeof tmp, "%s.tmp-%ld%s", so.video, (long)getpid(), dot);
-        snprintf(pattern, sizeof pattern, "%s_%%04d.png", so.stem);
-        int ok = run_ffmpeg(prog, pattern, fps, tmp) == 0 && rename(tmp, so.video) == 0;
-        remove(tmp);
-        remove_frames(&so, count);
-        if (!ok) luaL_error(L, "%s: ffmpeg failed to encode '%s'", fn, so.video);
-        lua_pushstring(L, so.video);
-        lua_setfield(L, -2, "animation");
-    } else {
-        if (so.video[0] && !bl_lua_ctx(L)->quiet)
-            fprintf(stderr, "%s: ffmpeg not found on PATH; wrote %d PNG frames %s_NNNN.png "
-                    "instead of '%s'\n", fn, (int)count, so.stem, so.video);
-        lua_pushvalue(L, paths);
-        lua_setfield(L, -2, "frames");
-    }
-    push_range(L, range);
-    lua_setfield(L, -2, "range");
-    lua_pushinteger(L, count);
-    lua_setfield(L, -2, "count");
+    bl_scene *s = bl_lr_model_scene(L, 1, fn, &m);
+    bl_lr_prep P;
+    bl_lr_prepare(L, 1, fn, m, s, &P);
+    bl_renderer *r = bl_lr_renderer(L, fn);
+    bl_lr_box *ib = bl_lr_push_box(L, bl_lr_free_image);
+    bl_image *img = NULL;
+    bl_render_info info;
+    double t0 = bl_time_now();
+    if (bl_render_frame_info(r, s, &P.o, &img, NULL, &info)) bl_lua_fail(L, fn);
+    ib->p = img;
+    double t1 = bl_time_now();
+    if (bl_png_write(bl_lua_ctx(L), img, out)) bl_lua_fail(L, fn);
+    bl_ctx_stat_set(bl_lua_ctx(L), "render_frame_s", t1 - t0);
+    bl_ctx_stat_set(bl_lua_ctx(L), "render_png_s", bl_time_now() - t1);
+    push_render_info(L, out, s, img, &P, &info);
     return 1;
 }
 
 void bl_lua_open_render(lua_State *L)
 {
     static const luaL_Reg fns[] = {{"render", l_render},
-                                   {"render_sequence", l_render_sequence},
+                                   {"render_sequence", bl_lr_render_sequence},
                                    {NULL, NULL}};
     luaL_setfuncs(L, fns, 0);
     bl_lua_open_render_plot(L);

@@ -36,6 +36,53 @@ int bl_lr_errorf(lua_State *L, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+/* ---- frames (l_render.c), shared with the sequences (l_render_seq.c) ----------------- */
+
+#include "render.h"
+
+struct bl_model;
+
+/* Keys of one frame: every ballast.render key but model and out. */
+#define FRAME_KEYS                                                                         \
+    "field", "field_at", "field_scale", "deform", "mode", "amplitude", "scale", "camera",   \
+        "size", "colormap", "range", "symmetric", "edges", "lighting", "beams", "springs", \
+        "colorbar", "label", "units", "title", "time", "speed", "wheel", "annotations",    \
+        "aa", "beam_width", "ghost", "outlines", "axes", "scale_bar", "caption"
+
+typedef struct bl_lr_field {
+    double *v;
+    int n, loc;
+    int ncat;                 /* categorical (parts): number of categories */
+    const char **names;       /* their names (Lua-owned buffer; strings owned by the model) */
+    const char *label, *units;
+    int displacement;         /* a displacement component of deform (ux uy uz umag) */
+} bl_lr_field;
+
+/* The options of one frame, read from a Lua table (buffers owned by Lua values pushed on
+ * the stack while it is in use). */
+typedef struct bl_lr_prep {
+    bl_render_opts o;
+    bl_lr_field f;
+    double *u;
+    double scale;              /* the magnification used (after "auto") */
+    int auto_scale;
+    char annot[BL_RENDER_MAX_ANNOT][128];
+    char label[128];
+    char units[64];
+    char caption[192];
+} bl_lr_prep;
+
+/* Read the frame options of the table at opt into P (values pushed stay on the stack). */
+void bl_lr_prepare(lua_State *L, int opt, const char *fn, const struct bl_model *m,
+                   const bl_scene *s, bl_lr_prep *P);
+/* The scene of the `model` field of the table at opt (boxed on the stack); *mp its model. */
+bl_scene *bl_lr_model_scene(lua_State *L, int opt, const char *fn, struct bl_model **mp);
+/* The OSMesa renderer of this Lua state (created once, kept in the registry). */
+bl_renderer *bl_lr_renderer(lua_State *L, const char *fn);
+/* Push {lo, hi}. */
+void bl_lr_push_range(lua_State *L, const double r[2]);
+/* ballast.render_sequence (l_render_seq.c). */
+int bl_lr_render_sequence(lua_State *L);
 /* ballast.plot and ballast.read_png (l_render_plot.c). */
 void bl_lua_open_render_plot(lua_State *L);
 

@@ -5,7 +5,9 @@
  * ($BALLAST_HISTORY, default ~/.ballast_history), tab completion of globals and of the
  * fields/methods of tables and ballast objects (through their metatables' __index table,
  * or mt.__methods for classes whose __index is a function), values
- * printed readably by scripts/pretty.lua (tables, and objects through __tostring),
+ * printed readably by scripts/pretty.lua (tables, objects through __tostring, API
+ * functions by their ballast name), a global help(x) (scripts/help.lua: the API
+ * reference of x from docs/api), the lazily loaded library modules (ballast.track ...),
  * multi-line continuation of incomplete chunks, and Ctrl-C handling: at the prompt it
  * discards the line; during a computation it stops it (core loops poll the interrupt
  * flag) and returns to the prompt instead of ending the session.
@@ -231,6 +233,18 @@ static void collect_keys(lua_State *L, int idx, const char *prefix, size_t plen,
         /* classes whose __index is a function keep their methods in mt.__methods */
         if (lua_getfield(L, -1, "__methods") == LUA_TTABLE)
             collect_keys(L, -1, prefix, plen, part, methods_only, depth + 1);
+        lua_pop(L, 1);
+        /* the ballast table's library modules, loaded on first use (l_ballast.c) */
+        if (lua_getfield(L, -1, "__lazy") == LUA_TTABLE && !methods_only) {
+            lua_pushnil(L);
+            while (lua_next(L, -2)) {
+                lua_pop(L, 1);
+                if (lua_type(L, -1) == LUA_TSTRING) {
+                    const char *k = lua_tostring(L, -1);
+                    if (strncmp(k, part, strlen(part)) == 0 && is_ident(k)) add_cand(prefix, plen, k);
+                }
+            }
+        }
         lua_pop(L, 2);
     }
 }
@@ -332,12 +346,25 @@ static void save_history_file(const char *path)
     }
 }
 
+/* The global help(x) of the REPL: ballast.help (scripts/help.lua), unless the user has
+ * a global of that name. */
+static void install_help(lua_State *L)
+{
+    static const char code[] =
+        "if help == nil and type(ballast) == 'table' then\n"
+        "  local ok, h = pcall(function() return ballast.help end)\n"
+        "  if ok and h then help = h end\n"
+        "end\n";
+    if (luaL_dostring(L, code) != LUA_OK) lua_pop(L, 1);
+}
+
 int bl_repl(lua_State *L)
 {
     int tty = isatty(STDIN_FILENO);
     char histpath[4096] = "";
     g_repl_L = L;
     bl_runner_install_sigint();
+    install_help(L);
     if (tty) {
         const char *h = getenv("BALLAST_HISTORY");
         const char *home = getenv("HOME");
@@ -354,7 +381,8 @@ int bl_repl(lua_State *L)
         const char *v = NULL;
         if (lua_istable(L, -1) && lua_getfield(L, -1, "version") == LUA_TSTRING) {
             v = lua_tostring(L, -1);
-            printf("ballast %s -- type Lua; ballast.<TAB> completes; Ctrl-D quits\n", v);
+            printf("ballast %s -- type Lua; help(x) shows the API reference of x; "
+                   "ballast.<TAB> completes; Ctrl-D quits\n", v);
             lua_pop(L, 1);
         } else if (lua_istable(L, -1)) lua_pop(L, 1);
         lua_pop(L, 1);

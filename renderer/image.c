@@ -85,6 +85,7 @@ void bl_draw_rect(bl_image *img, int x0, int y0, int x1, int y1, unsigned rgb)
 typedef struct mask {
     int x0, y0, w, h;
     float *m;
+    const bl_ctx *ctx;   /* polled for Ctrl-C */
 } mask;
 
 /* Rasterize one capsule (segment with radius r) into the mask with max(). Rows are scanned
@@ -100,6 +101,7 @@ static void mask_segment(mask *mk, double ax, double ay, double bx, double by, d
     if (xlo_all < mk->x0) xlo_all = mk->x0;
     if (xhi_all > mk->x0 + mk->w) xhi_all = mk->x0 + mk->w;
     for (int y = ylo; y < yhi; y++) {
+        if ((y & 63) == 63 && bl_draw_interrupted(mk->ctx)) return;
         double py = y + 0.5;
         int xlo = xlo_all, xhi = xhi_all;
         if (fabs(dy) > 1e-9 && len > 0) {
@@ -159,7 +161,7 @@ static void mask_polyline(mask *mk, const double *xy, int n, double r, double da
     double bx0 = mk->x0 - r - 1, by0 = mk->y0 - r - 1;
     double bx1 = mk->x0 + mk->w + r + 1, by1 = mk->y0 + mk->h + r + 1;
     for (int i = 0; i + 1 < n; i++) {
-        if ((i & 1023) == 1023 && bl_draw_interrupted(ctx)) return;
+        if (bl_draw_interrupted(ctx)) return;
         double ax = xy[2 * i], ay = xy[2 * i + 1], bx = xy[2 * i + 2], by = xy[2 * i + 3];
         if (!(isfinite(ax) && isfinite(ay) && isfinite(bx) && isfinite(by))) continue;
         double L = hypot(bx - ax, by - ay), t0, t1;
@@ -206,6 +208,7 @@ void bl_draw_polyline(bl_image *img, const double *xy, int n, double w, unsigned
     if (x1 <= mk.x0 || y1 <= mk.y0) return;
     mk.w = x1 - mk.x0;
     mk.h = y1 - mk.y0;
+    mk.ctx = img->ctx;
     mk.m = calloc((size_t)mk.w * (size_t)mk.h, sizeof *mk.m);
     if (!mk.m) return; /* drawing is best effort; out of memory leaves the image as is */
     if (n == 1) mask_segment(&mk, xy[0], xy[1], xy[0], xy[1], r);

@@ -2,16 +2,24 @@
 --
 -- Tables are printed as constructors with sorted keys, nested to `depth` levels (default
 -- 2), long arrays elided after `max_items` entries (default 20); values with a __tostring
--- metamethod (every ballast object) print through it; numbers use %.6g.
+-- metamethod (every ballast object) print through it; numbers use %.6g; functions of the
+-- ballast API print their name ("function: ballast.import", "function: Model:block").
 --   local pretty = require "ballast.pretty"
 --   print(pretty({a = 1, b = {2, 3}}))   --> { a = 1, b = { 2, 3 } }
 local function is_ident(s)
   return type(s) == "string" and s:match("^[%a_][%w_]*$") ~= nil
 end
 
+local function function_name(f)
+  local ok, help = pcall(require, "ballast.help")
+  local name = ok and type(help) == "table" and help._name(f)
+  return name and ("function: " .. name) or tostring(f)
+end
+
 local function scalar(v)
   local t = type(v)
   if t == "string" then return string.format("%q", v) end
+  if t == "function" then return function_name(v) end
   if math.type(v) == "float" then return string.format("%.6g", v) end
   if t == "number" or t == "boolean" or t == "nil" then return tostring(v) end
   local mt = getmetatable(v)

@@ -144,9 +144,10 @@ static void degenerate_plots(bl_ctx *ctx)
     bl_ctx_clear(ctx);
 }
 
-/* A heavy plot (wide dashed zig-zag of 400 000 points over the whole 2000 x 1400 image,
- * minutes of drawing) interrupted after 0.2 s returns BL_EINTR within a second and hands
- * back no image; the CSV writer stops likewise and leaves no file. */
+/* A heavy plot (a wide dashed zig-zag of 400 000 points, 200 segments per pixel column,
+ * each across the whole height of the 2000 x 1400 image: minutes of drawing) interrupted
+ * after 0.2 s returns BL_EINTR within a second and hands back no image; the CSV writer
+ * stops likewise and leaves no file. */
 static void interrupted_plot(bl_ctx *ctx)
 {
     enum { NP = 400000 };
@@ -156,12 +157,11 @@ static void interrupted_plot(bl_ctx *ctx)
         ASSERT_TRUE(0);
         return;
     }
-    for (int i = 0; i < NP; i++) x[i] = i, y[i] = i % 2 ? 1 : -1;
+    for (int i = 0; i < NP; i++) x[i] = i * (2000.0 / NP), y[i] = i % 2 ? 1 : -1;
     bl_series s = {"heavy", NP, x, y, 0, 0, 30, 1, 1};
     bl_plot_opts o;
     bl_plot_opts_default(&o);
     o.width = 2000, o.height = 1400;
-    o.has_xrange = 1, o.xrange[0] = 0, o.xrange[1] = 2000; /* 200 segments per pixel column */
     bl_image *img = NULL;
     double t0 = bl_time_now();
     arm(ctx, 0.2);
@@ -172,7 +172,7 @@ static void interrupted_plot(bl_ctx *ctx)
     ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "interrupted by user during plot");
     ASSERT_TRUE(img == NULL);
     ASSERT_TRUE(dt < 1.2);
-    if (!(dt < 1.2)) fprintf(stderr, "interrupted plot returned after %.2f s\n", dt);
+    fprintf(stderr, "interrupted plot: returned %.3f s after the start (interrupt at 0.2 s)\n", dt);
     ASSERT_TRUE(ctx->interrupt == 0); /* the flag is consumed */
     bl_ctx_clear(ctx);
     /* interrupt already pending when the CSV writer starts: no file */

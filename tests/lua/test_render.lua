@@ -37,8 +37,10 @@ T.raises(function() ballast.read_png(T.tmp("no_such.png")) end, "cannot read PNG
 -- side view: x from the left; find the leftmost and rightmost non-white pixels on the mid row
 local row
 local top, bot
-for y = 1, 240 do
-  local cr, cg, cb = img:pixel(150, y)
+-- (rows of the 3D viewport only: the band under it holds the axes, scale bar and caption)
+local vp = info.viewport
+for y = vp[2], vp[4] do
+  local cr, cg, cb = img:pixel(100, y)
   if cr + cg + cb < 700 then top = top or y; bot = y end
 end
 T.check(top and bot - top > 10, "solid found on the middle column")
@@ -162,21 +164,23 @@ T.eq(leftovers(), 0, "no frame directory left after an error in a frame")
 T.raises(function() ballast.render_sequence{ model = m, ffmpeg = "/nonexistent/ffmpeg",
   frames = { {deform = r} }, out = anim2 } end, "not an executable", "missing encoder")
 
--- mode shapes: deform = modes, mode = j, amplitude = modal coordinate; the fixed range of
--- an 8-frame cycle is +- max |phi_z| of the mode (checked against modes:shape)
+-- mode shapes: deform = modes, mode = j, amplitude = modal coordinate; the colour bar
+-- shows uz / max |u| of the mode, so the fixed range of an 8-frame cycle is
+-- +- max |phi_z| / max |phi| (both from modes:shape)
 local modes = m:modal{ count = 2 }
-local phimax = 0
+local phimax, umax = 0, 0
 for n = 1, 189 do
-  local _, _, uz = modes:shape(1, n)
+  local ux, uy, uz = modes:shape(1, n)
   phimax = math.max(phimax, math.abs(uz))
+  umax = math.max(umax, math.sqrt(ux * ux + uy * uy + uz * uz))
 end
 local frames = {}
 for k = 0, 7 do frames[#frames + 1] = { amplitude = math.cos(2 * math.pi * k / 8), time = k } end
 local ms = ballast.render_sequence{ model = m, deform = modes, mode = 1, scale = 200,
   field = "uz", size = {160, 100}, frames = frames, out = T.tmp("mode1.png") }
 T.eq(#ms.frames, 8, "eight mode frames")
-T.near(ms.range[2], phimax, 1e-9, "mode range max = max |phi_z|")
-T.near(ms.range[1], -phimax, 1e-9, "mode range min = -max |phi_z|")
+T.near(ms.range[2], phimax / umax, 1e-9, "mode range max = max |phi_z| / max |phi|")
+T.near(ms.range[1], -phimax / umax, 1e-9, "mode range min = -max |phi_z| / max |phi|")
 T.raises(function() ballast.render{ model = m, deform = modes, out = bad } end,
          "give mode = j", "modes without mode")
 
@@ -200,9 +204,36 @@ local wx, wy = px(8, 3)
 cr, cg, cb = pim:pixel(wx, wy)
 T.check(cr > 200 and cg > 200 and cb > 200, "background off the series")
 local f = io.open(p.csv); local header = f:read("l"); local first = f:read("l"); f:close()
-T.eq(header, "time [s],rising,falling", "CSV header")
+T.eq(header, "time [s],rising [kN],falling [kN]", "CSV header keeps the y unit")
 T.eq(first, "0,0,10", "CSV first row")
 T.raises(function() ballast.plot{ series = { {x = {1, 2}, y = {1}} }, out = T.tmp("p.png") } end,
          "x has 2 values and y has 1", "series length mismatch")
 T.raises(function() ballast.plot{ series = {}, out = T.tmp("p.png") } end, "series is empty", "no series")
+
+-- the dashed plot of issue 13 that never returned (a dash remainder below the spacing of
+-- doubles stalled the dash loop), and every series/plot option on degenerate data: each
+-- call must finish, and quickly (the C test test_render_plot runs the full matrix with a
+-- watchdog)
+local t0 = os.clock()
+local d = ballast.plot{ series = { { x = {0, 1, 2, 3}, y = {0, 10, -10, 0}, dashed = true } },
+                        out = T.tmp("plot_dashed_issue13.png") }
+T.check(exists(d.out), "dashed zig-zag plot written")
+local degenerate = {
+  constant = { x = {0, 1, 2, 3}, y = {5, 5, 5, 5} },
+  single = { x = {2}, y = {3} },
+  zero = { x = {0, 0, 0}, y = {0, 0, 0} },
+  huge = { x = {-1e300, 0, 1e300}, y = {1e300, -1e300, 1e300} },
+  tiny = { x = {0, 1e-300, 2e-300}, y = {0, -1e-300, 1e-300} },
+  offset = { x = {1e17, 1e17 + 16, 1e17 + 32}, y = {1, 2, 1} },
+}
+for name, data in pairs(degenerate) do
+  for _, opt in ipairs{ {}, { dashed = true }, { markers = true }, { dashed = true, markers = true, width = 8 } } do
+    local ser = { x = data.x, y = data.y, label = name }
+    for k, v in pairs(opt) do ser[k] = v end
+    local ok, err = pcall(ballast.plot, { series = { ser }, legend = "lower left", grid = false,
+      insets = { { x = { data.x[1], data.x[#data.x] + 1 } } }, out = T.tmp("plot_degenerate.png") })
+    T.check(ok or tostring(err):match("inset"), name .. " plot finishes: " .. tostring(err))
+  end
+end
+T.check(os.clock() - t0 < 20, string.format("degenerate plots took %.1f s CPU", os.clock() - t0))
 T.done()
