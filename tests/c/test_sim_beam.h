@@ -71,6 +71,7 @@ static inline void sbeam_free(sbeam *b)
     bl_modes_free(&b->md);
     bl_assembly_free(&b->a);
     bl_model_free(&b->m);
+    ASSERT_EQ_INT((int)b->ctx->alloc_current, 0);   /* every bl_malloc of the run released */
     bl_ctx_free(&b->ctx);
 }
 

@@ -13,7 +13,8 @@
  * Checks: mid-span deflection and vehicle displacement histories within 2 % of their peak;
  * a vehicle standing at mid-span (speed 0) starts in static equilibrium: deflection = the
  * Euler-Bernoulli P L^3 / (48 EI) (0.5 %, modal truncation) and no drift (1e-6); the energy
- * balance closes (1e-3 of the work).
+ * balance closes (1e-3 of the work).  Ctrl-C (the context's interrupt flag) stops a run
+ * with BL_EINTR after the current step and keeps the history, the stopping state included.
  */
 #include <lapacke.h>
 
@@ -222,6 +223,27 @@ int main(void)
     veh rest = osc;
     rest.v = 0;
     run(&b, "oscillator at rest at mid-span", &rest, b.L / 2, 0.2, 1e-4);
+    /* Ctrl-C: the interrupt flag stops the run, the history is kept */
+    bl_sim *s = NULL;
+    ASSERT_EQ_INT(sbeam_sim(&b, 0, &s), 0);
+    int path[2] = { 0, b.nn - 1 };
+    bl_sim_load ld;
+    memset(&ld, 0, sizeof ld);
+    ld.npath = 2, ld.path = path, ld.speed = 10, ld.force[2] = -1e3;
+    ASSERT_TRUE(bl_sim_add_load(s, &ld) >= 0);
+    bl_sim_opts o = { 0 };
+    o.dt = 1e-4, o.every = 1e-2, o.quiet = 1;
+    ASSERT_EQ_INT(bl_sim_init(s, &o), 0);
+    ASSERT_EQ_INT(bl_sim_step(s, 3), 0);
+    bl_ctx_interrupt(b.ctx);
+    ASSERT_EQ_INT(bl_sim_run(s, 1.0), BL_EINTR);
+    ASSERT_STR_CONTAINS(bl_ctx_message(b.ctx), "interrupted");
+    const bl_hist *h = bl_sim_history(s);
+    printf("interrupted at t = %g s, %d history rows, last t = %g\n", bl_sim_time(s), h->nrow,
+           h->col[0][h->nrow - 1]);
+    ASSERT_EQ_INT(h->nrow, 2);
+    ASSERT_NEAR(h->col[0][h->nrow - 1], 4e-4, 1e-9);
+    bl_sim_free(&s);
     sbeam_free(&b);
     return BL_TEST_END();
 }
