@@ -2,7 +2,8 @@
  * progress.c -- progress bar / stage lines on stderr (see progress.h).
  *
  * ETA is the linear extrapolation elapsed * (total - done) / done, which is what users
- * expect from a bar; the rate is done / elapsed.
+ * expect from a bar; the rate is done / elapsed.  Labels are padded to 24 columns so the
+ * bars of successive stages line up, never cut ("modal: Sturm count (MUMPS)" stays whole).
  */
 #include "progress.h"
 
@@ -63,10 +64,10 @@ static void draw(bl_progress *p, double now)
         bar[BAR_WIDTH] = '\0';
         bl_progress_format_time(p->done > 0 ? el * (p->total - p->done) / p->done : -1, eta,
                                 sizeof eta);
-        fprintf(p->out, "\r%-24.24s [%s] %3.0f%%  %9.3g %s/s  ETA %s ", p->label, bar, 100 * f,
+        fprintf(p->out, "\r%-24s [%s] %3.0f%%  %9.3g %s/s  ETA %s ", p->label, bar, 100 * f,
                 rate, p->unit, eta);
     } else {
-        fprintf(p->out, "\r%-24.24s %10.0f %s  %9.3g %s/s  %s ", p->label, p->done, p->unit, rate,
+        fprintf(p->out, "\r%-24s %10.0f %s  %9.3g %s/s  %s ", p->label, p->done, p->unit, rate,
                 p->unit, elapsed);
     }
     fflush(p->out);

@@ -46,6 +46,9 @@ int bl_lua_fail(lua_State *L, const char *fn)
     int st = c->status;
     bl_ctx_clear(c);
     if (!msg[0]) snprintf(msg, sizeof msg, "failed (%s)", bl_status_name(st));
+    /* Ctrl-C seen by the core: drop the runner's stop hook (main.c), whose call hook would
+     * otherwise fire in the error handler and replace "interrupted by user during <what>" */
+    if (st == BL_EINTR) lua_sethook(L, NULL, 0, 0);
     return luaL_error(L, "%s: %s", fn, msg);
 }
 

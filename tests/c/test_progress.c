@@ -56,6 +56,16 @@ static void test_bar_mode(void)
     ASSERT_STR_CONTAINS(s, "[##############################] 100%");
     free(s);
     fclose(f);
+    /* a label longer than the 24-column pad is printed whole (issue 13: "modal: Sturm
+     * count (MUMP") */
+    f = tmpfile();
+    bl_progress_begin(&p, c, f, "modal: Sturm count (MUMPS)", 4, "solves");
+    bl_progress_update(&p, 1);
+    bl_progress_end(&p);
+    s = slurp(f);
+    ASSERT_STR_CONTAINS(s, "\rmodal: Sturm count (MUMPS) [");
+    free(s);
+    fclose(f);
     bl_ctx_free(&c);
 }
 

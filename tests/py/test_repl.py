@@ -6,7 +6,13 @@ don't print, multi-line continuation, tab completion of globals and of ballast f
 Ctrl-C at the prompt discards the line, Ctrl-C during a long computation returns to the
 prompt with the session (and its globals) intact, errors are reported and the session
 continues, the history file is written, Ctrl-D exits with status 0.
+Issue 13: help(x) prints the API reference section of a function, a method name, an
+object's class and a library module; functions print their ballast name; ballast.track
+works without require (and completes); a Modes object prints its frequencies with 5
+significant digits; Ctrl-C stops a plot that takes minutes (the renderer polls the
+interrupt flag) and the session goes on.
 """
+import re
 import os
 import sys
 import tempfile
@@ -134,6 +140,63 @@ time.sleep(0.5)
 child.sendintr()
 expect(child, r"interrupted by user", "progress loop interrupted")
 expect(child, r"ballast> ", "prompt after progress interrupt")
+
+# help(x): the API reference from docs/api
+child.sendline("help(ballast.import)")
+expect(child, r"### ballast\.import", "help of a function: its section heading")
+expect(child, r"Reads a mesh into a new `ballast\.Model`", "help of a function: its text")
+expect(child, r"ballast> ", "prompt after help")
+child.sendline('help "Model:block"')
+expect(child, r"### Model:block", "help of a method by name")
+expect(child, r"ballast> ", "prompt after method help")
+child.sendline("help(mdl)")
+expect(child, r"The FE model .*Documented: .*Model:block", "help of an object: its class page")
+expect(child, r"ballast> ", "prompt after object help")
+child.sendline("help(ballast.track)")
+expect(child, r"Track and bridge builders.*track\.ballasted", "help of a library module")
+expect(child, r"ballast> ", "prompt after module help")
+child.sendline('help "no_such_thing"')
+expect(child, r"no API documentation for 'no_such_thing'", "help of an unknown name")
+expect(child, r"ballast> ", "prompt after unknown help")
+
+# functions print their ballast name; library modules without require
+child.sendline("ballast.import")
+expect(child, r"function: ballast\.import\r\n", "a function prints its ballast name")
+child.sendline("mdl.block")
+expect(child, r"function: Model:block\r\n", "a method prints Class:method")
+child.sendline("ballast.track.ballasted")
+expect(child, r"function: track\.ballasted\r\n", "ballast.track without require")
+child.sendline("ballast.bridge.approach")
+expect(child, r"function: bridge\.approach\r\n", "ballast.bridge without require")
+child.send("ballast.tra\t")
+expect(child, r"ballast\.track", "completion of a library module")
+child.send("\x15")
+child.sendline("")
+expect(child, r"ballast> ", "line cleared after module completion")
+
+# Modes print their frequencies with 5 significant digits (not Lua's 14)
+child.sendline("md = ballast.track.ballasted{ resolution = 0.3 }:modal{ count = 2, check = false }")
+expect(child, r"ballast> ", "small modal solve", timeout=60)
+child.sendline("md")
+if expect(child, r"Modes: 2 modes \(([0-9.e+-]+) - ([0-9.e+-]+) Hz\)", "Modes printed"):
+    digits = [len(re.sub(r"e.*$", "", g).replace(".", "").lstrip("0")) for g in child.match.groups()]
+    check(all(d <= 5 for d in digits), f"frequencies with <= 5 significant digits: {child.match.groups()}")
+expect(child, r"ballast> ", "prompt after Modes")
+
+# Ctrl-C during a plot that would take minutes (400 000 wide dashed segments across the
+# whole image): the renderer polls the interrupt flag
+child.sendline("px, py = {}, {}; for i = 1, 400000 do px[i] = i; py[i] = i % 2 end")
+expect(child, r"ballast> ", "plot data")
+child.sendline('ballast.plot{ size = {2000, 1400}, out = os.tmpname() .. ".png", '
+               'series = { { x = px, y = py, dashed = true, markers = true, width = 30 } } }')
+time.sleep(1.0)
+t0 = time.time()
+child.sendintr()
+expect(child, r"interrupted by user during plot", "plot interrupted")
+check(time.time() - t0 < 5, f"plot stopped {time.time() - t0:.1f} s after Ctrl-C")
+expect(child, r"ballast> ", "prompt after interrupting the plot")
+child.sendline("x + 3")
+expect(child, r"\r?\n\r?23\r\n", "session intact after the plot interrupt")
 
 # Ctrl-D exits cleanly and writes history
 child.sendeof()
