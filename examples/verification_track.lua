@@ -43,10 +43,10 @@ local function wrote(path, what) written[#written + 1] = string.format("  %-44s 
 model:export(out .. "/verification_track_static.vtu", { result = r })
 wrote(out .. "/verification_track_static.vtu", "static solution (ParaView)")
 local size = small and { 480, 270 } or { 1600, 900 }
--- frame the flexible track and its substructure (the rigid rail ends run 20 m further)
-local view = { preset = "iso", box = { { 0, -layout.halfwidth, layout.bottom }, { layout.length, layout.halfwidth, 0.2 } } }
+-- the default camera frames the flexible track and its substructure (not the rigid rail
+-- ends, 20 m further); the caption names the magnification, outlines separate the parts
 ballast.render{ model = model, deform = r, scale = 300, field = "uz", field_scale = 1000, units = "mm",
-                camera = view, size = size, title = "verification track: 2 x 100 kN above sleeper " .. mid,
+                outlines = true, size = size, title = "verification track: 2 x 100 kN above sleeper " .. mid,
                 out = out .. "/verification_track_static.png" }
 wrote(out .. "/verification_track_static.png", "deformed mesh, uz [mm], x300")
 
@@ -60,9 +60,10 @@ for i = 1, math.min(#f, 8) do lowest[i] = string.format("%.2f", f[i]) end
 print(string.format("lowest frequencies [Hz]: %s", table.concat(lowest, " ")))
 modes:save(out .. "/verification_track.modes")
 wrote(out .. "/verification_track.modes", string.format("%d modes (ballast.load_modes)", #f))
-ballast.render{ model = m2, deform = modes, mode = 1, scale = 2, field = "uz", camera = view, size = size,
+-- a mode shape is magnified automatically (its largest displacement at 8 % of the model size)
+ballast.render{ model = m2, deform = modes, mode = 1, field = "uz", outlines = true, size = size,
                 title = string.format("mode 1: %.2f Hz", f[1]), out = out .. "/verification_track_mode1.png" }
-wrote(out .. "/verification_track_mode1.png", "mode 1 shape")
+wrote(out .. "/verification_track_mode1.png", "mode 1 shape (uz / max|u|)")
 m2:export(out .. "/verification_track.vtu")
 wrote(out .. "/verification_track.vtu", "mesh with parts (ParaView)")
 print("probes:")
