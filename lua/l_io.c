@@ -63,7 +63,7 @@ static int l_import(lua_State *L)
     const char *fn = "ballast.import";
     const char *path = luaL_checkstring(L, 1);
     int msh = has_ext(path, ".msh"), hv = BL_HEX_FULL, opts = !lua_isnoneornil(L, 2);
-    int incompat = msh ? BL_INCOMPAT_CONDENSED : BL_INCOMPAT_GLOBAL;
+    int incompat = BL_INCOMPAT_CONDENSED;   /* one default whatever the file type (issue 13) */
     if (opts) {
         bl_lua_checkopts(L, 2, fn, keys);
         if (!msh) {
@@ -74,8 +74,8 @@ static int l_import(lua_State *L)
             lua_settop(L, 2);
         }
         hv = bl_lua_optenum_field(L, 2, fn, "hex", hex, BL_HEX_FULL);
-        /* default: "global" for .inp (reproduces ccx C3D8I), "condensed" for .msh */
-        incompat = bl_lua_optenum_field(L, 2, fn, "incompatible", inc, msh ? 0 : 1);
+        /* default "condensed" for both formats; "global" reproduces ccx C3D8I frequencies */
+        incompat = bl_lua_optenum_field(L, 2, fn, "incompatible", inc, BL_INCOMPAT_CONDENSED);
     }
     bl_model *m = bl_model_new(bl_lua_ctx(L));
     if (!m) return bl_lua_fail(L, fn);

@@ -24,6 +24,8 @@
 #include "ctx.h"
 
 enum { BL_EL_BEAM2 = 0, BL_EL_HEX8 = 1, BL_EL_SPRING = 2, BL_EL_MASS = 3, BL_EL_NTYPES = 4 };
+/* Most nodes of any element type (the descriptor table, element_kind.h, has each count). */
+#define BL_EL_MAX_NODES 8
 enum { BL_HEX_FULL = 0, BL_HEX_INCOMPATIBLE = 1 };      /* C3D8 / C3D8I */
 enum { BL_DIR_X = 0, BL_DIR_Y = 1, BL_DIR_Z = 2, BL_DIR_AXIAL = 3 };  /* spring direction */
 enum { BL_DOF_UX = 0, BL_DOF_UY, BL_DOF_UZ, BL_DOF_RX, BL_DOF_RY, BL_DOF_RZ };
@@ -38,11 +40,13 @@ enum { BL_DOF_UX = 0, BL_DOF_UY, BL_DOF_UZ, BL_DOF_RX, BL_DOF_RY, BL_DOF_RZ };
 enum { BL_BEAMSOLID_CURL = 0, BL_BEAMSOLID_FIX = 1, BL_BEAMSOLID_NONE = 2 };
 
 /* The 9 incompatible-mode DOF of BL_HEX_INCOMPATIBLE(_TBW) hexes (model.incompatible_dofs):
- *   CONDENSED (default for builders) condensed statically in each element, massless;
+ *   CONDENSED (the default, for builders and for .inp and .msh import alike) condensed
+ *             statically in each element, massless;
  *   GLOBAL    kept as 9 global DOF per such element (numbered after all node DOF, dof.c)
  *             with CalculiX's bubble mass (shape8humass.f), so modal results equal ccx
- *             *FREQUENCY for C3D8I; bl_io_read_inp sets GLOBAL.  Static displacements are
- *             the same either way (static condensation is exact, no load on the bubbles). */
+ *             *FREQUENCY for C3D8I (on request; the readers keep the model's setting).
+ *             Static displacements are the same either way (static condensation is exact,
+ *             no load on the bubbles). */
 enum { BL_INCOMPAT_CONDENSED = 0, BL_INCOMPAT_GLOBAL = 1 };
 
 #define BL_NAME_MAX 64
@@ -70,7 +74,7 @@ typedef struct bl_element {
     int mat;               /* material index, -1 if none (springs, masses) */
     int sec;               /* section index for beams, -1 otherwise */
     int nn;                /* number of nodes: beam 2, hex 8, spring 1 (to ground) or 2, mass 1 */
-    int n[8];              /* node indices (hex: CalculiX/Abaqus C3D8 order) */
+    int n[BL_EL_MAX_NODES];/* node indices (hex: CalculiX/Abaqus C3D8 order) */
     int variant;           /* hex: BL_HEX_FULL / BL_HEX_INCOMPATIBLE */
     int dir;               /* spring: BL_DIR_* */
     double k, c;           /* spring stiffness [N/m], damping [N s/m] */
@@ -114,7 +118,7 @@ typedef struct bl_model {
     double merge_tol;      /* coincident-node tolerance [m] for the mesher (default 1e-8) */
     int beam_solid;        /* BL_BEAMSOLID_* (default CURL) */
     double beam_solid_scale;  /* CURL penalty kappa = scale * E V of the hex (default 1) */
-    int incompatible_dofs; /* BL_INCOMPAT_* (default CONDENSED; GLOBAL after .inp import) */
+    int incompatible_dofs; /* BL_INCOMPAT_* (default CONDENSED, also after import) */
     uint64_t revision;     /* bumped on every change; cached derived data compares it */
     /* private caches (model.c / mesher.c only; rebuilt lazily, freed by bl_model_free) */
     int *id_index;         /* node indices sorted by node_id (for bl_model_node_by_id) */

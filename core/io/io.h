@@ -25,8 +25,9 @@
  * *BOUNDARY fixes DOF, *CLOAD adds nodal loads, *DLOAD GRAV sets gravity.  Errors name
  * the file and line (BL_EPARSE), unknown element types and keywords (BL_EUNSUP), missing
  * materials or sections (BL_EINVAL), and unreadable files (BL_EIO). */
-/* On success sets m->incompatible_dofs = BL_INCOMPAT_GLOBAL (C3D8I keep their 9 internal
- * DOF with ccx's bubble mass, so modal results equal ccx; statics unchanged, model.h). */
+/* m->incompatible_dofs is left as the caller set it (bl_model_new: condensed, the same
+ * default as for .msh and built models; BL_INCOMPAT_GLOBAL reproduces ccx's C3D8I modes,
+ * model.h).  A deck without nodes is an error (file:1: an empty model). */
 int bl_io_read_inp(bl_model *m, const char *path);
 
 /* Read a Gmsh .msh 4.1 ASCII file into m.  Hexahedra (type 5) and 2-node lines (type 1)

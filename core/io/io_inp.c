@@ -980,9 +980,12 @@ int bl_io_read_inp(bl_model *m, const char *path)
     int st = push_file(&p, path);
     if (!st) st = parse_all(&p);
     if (!st) st = bl_inp_resolve(&p);
-    /* imported models reproduce CalculiX: C3D8I keeps its incompatible modes as global DOF
-     * with ccx's bubble mass (model.h BL_INCOMPAT_GLOBAL; statics unchanged) */
-    if (!st) m->incompatible_dofs = BL_INCOMPAT_GLOBAL;
+    /* an empty deck is almost always the wrong file (or a wrong *INCLUDE): say so */
+    if (!st && p.nodes.n == 0)
+        st = bl_ctx_error_at(p.ctx, BL_EPARSE, path, 1, "the file defines no nodes (no *NODE "
+                             "data line%s): an empty model", p.nel ? "" : ", no *ELEMENT");
+    /* C3D8I: the model's incompatible-mode setting is kept (bl_model_new: condensed, as for
+     * .msh files and models built in Lua; BL_INCOMPAT_GLOBAL on request reproduces ccx) */
     bl_ctx_stat_set(p.ctx, "io.inp_ignored_keywords", p.ignored);
     inp_free(&p);
     return st;

@@ -25,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "element_kind.h"
 #include "io.h"
 
 typedef struct mgroup {
@@ -117,6 +118,29 @@ static int expect(mrd *r, const char *want)
     if (!t || strcmp(t, want))
         return merr(r, BL_EPARSE, "expected %s, found '%.40s'", want, t ? t : "end of file");
     return BL_OK;
+}
+
+/* The last token must end its line (msh 4.1 writes one record per line: a node tag, a
+ * node's coordinates, an element): otherwise a record with too many values. */
+static int line_done(mrd *r, const char *what)
+{
+    if (r->line != r->tline) return BL_OK;   /* the token's newline was consumed */
+    const char *p = r->pos;
+    while (*p == ' ' || *p == '\t' || *p == '\r') p++;
+    if (!*p || *p == '\n') return BL_OK;
+    int n = 0;
+    while (p[n] && !isspace((unsigned char)p[n]) && n < 40) n++;
+    return merr(r, BL_EPARSE, "%s: expected the end of the line, found '%.*s' (one record per "
+                "line in .msh 4.1)", what, n, p);
+}
+
+/* A token read for a record that started on line `line` must be on that line; otherwise the
+ * record is short: report it at its own line. */
+static int same_line(mrd *r, int line)
+{
+    if (r->tline == line) return 1;
+    r->tline = line;
+    return 0;
 }
 
 static int get_count(mrd *r, const char *what, int *v)
@@ -259,22 +283,40 @@ static int map_node(mrd *r, int tag, int idx)
     return BL_OK;
 }
 
-static int node_block(mrd *r)
+/* One node block: n tags (one per line), then n coordinate lines.  *count += n; tags must
+ * lie in the header's [lo, hi]. */
+static int node_block(mrd *r, int lo, int hi, int *count)
 {
     int dim, etag, par, n, st;
     if ((st = get_int(r, "the entity dimension", &dim)) ||
         (st = get_int(r, "the entity tag", &etag)) ||
         (st = get_int(r, "the parametric flag", &par)) ||
-        (st = get_count(r, "the number of nodes in the block", &n)))
+        (st = get_count(r, "the number of nodes in the block", &n)) ||
+        (st = line_done(r, "$Nodes: block header")))
         return st;
+    *count += n;
     int *tags = bl_malloc(r->ctx, (size_t)(n ? n : 1) * sizeof(int));
     if (!tags) return BL_ENOMEM;
-    for (int i = 0; i < n && !st; i++) st = get_int(r, "a node tag", &tags[i]);
+    for (int i = 0; i < n && !st; i++) {
+        st = get_int(r, "a node tag", &tags[i]);
+        if (!st) st = line_done(r, "$Nodes: node tag");
+        if (!st && (tags[i] < lo || tags[i] > hi))
+            st = merr(r, BL_EPARSE, "$Nodes: node tag %d is outside the range %d..%d the "
+                      "section header declares", tags[i], lo, hi);
+    }
     for (int i = 0; i < n && !st; i++) {
         double x[3], u;
-        for (int c = 0; c < 3 && !st; c++) st = get_double(r, "a node coordinate", &x[c]);
+        int line = -1;
+        for (int c = 0; c < 3 && !st; c++) {
+            st = get_double(r, "a node coordinate", &x[c]);
+            if (!st && c == 0) line = r->tline;
+            else if (!st && !same_line(r, line))
+                st = merr(r, BL_EPARSE, "$Nodes: node %d: expected 3 coordinates on its line, "
+                          "found %d", tags[i], c);
+        }
         for (int c = 0; c < (par ? dim : 0) && !st; c++)
             st = get_double(r, "a parametric coordinate", &u);
+        if (!st) st = line_done(r, "$Nodes: node coordinates");
         if (st) break;
         if (tags[i] > 0 && tags[i] < r->nodemap_n && r->nodemap[tags[i]] >= 0) {
             st = merr(r, BL_EPARSE, "$Nodes: node %d is defined twice", tags[i]);
@@ -293,14 +335,20 @@ static int node_block(mrd *r)
 
 static int sec_nodes(mrd *r)
 {
-    int nb, nn, lo, hi, st;
-    if ((st = get_count(r, "the number of node blocks", &nb)) ||
-        (st = get_count(r, "the number of nodes", &nn)) ||
+    int nb, nn, lo, hi, st, line, got = 0;
+    if ((st = get_count(r, "the number of node blocks", &nb))) return st;
+    line = r->tline;
+    if ((st = get_count(r, "the number of nodes", &nn)) ||
         (st = get_int(r, "the minimum node tag", &lo)) ||
         (st = get_int(r, "the maximum node tag", &hi)))
         return st;
     for (int b = 0; b < nb; b++)
-        if ((st = node_block(r))) return st;
+        if ((st = node_block(r, lo, hi, &got))) return st;
+    if (got != nn) {
+        r->tline = line;
+        return merr(r, BL_EPARSE, "$Nodes: the section header declares %d nodes, its %d "
+                    "block(s) hold %d", nn, nb, got);
+    }
     return expect(r, "$EndNodes");
 }
 
@@ -384,27 +432,46 @@ static int entity_groups(mrd *r, int dim, int etag, int *gi, int *ng)
     return BL_OK;
 }
 
+/* The ballast element read for a Gmsh element type (the descriptor table's gmsh_type), or -1. */
+static int element_type(int gmsh)
+{
+    for (int t = 0; t < BL_EL_NTYPES; t++)
+        if (gmsh > 0 && bl_element_kinds[t].gmsh_type == gmsh) return t;
+    return -1;
+}
+
 static int one_element(mrd *r, int type, int nn, const int *gi, int ng)
 {
     int tag, ids[8], idx[8], st;
     if ((st = get_int(r, "an element tag", &tag))) return st;
+    int line = r->tline;
     for (int i = 0; i < nn; i++) {
         if ((st = get_int(r, "a node tag", &ids[i]))) return st;
+        if (!same_line(r, line))
+            return merr(r, BL_EPARSE, "$Elements: element %d has %d node(s) on its line, "
+                        "element type %d needs %d", tag, i, type, nn);
         idx[i] = ids[i] > 0 && ids[i] < r->nodemap_n ? r->nodemap[ids[i]] : -1;
         if (idx[i] < 0)
             return merr(r, BL_EPARSE, "$Elements: element %d: node %d is not defined in $Nodes",
                         tag, ids[i]);
     }
+    if (line_done(r, "$Elements: element")) {
+        r->tline = line;
+        return merr(r, BL_EPARSE, "$Elements: element %d has more than the %d nodes element "
+                    "type %d needs on its line", tag, nn, type);
+    }
     int el = -1;
     if (!is_skipped_type(type)) {
         bl_element e;
         memset(&e, 0, sizeof e);
-        e.type = type == 5 ? BL_EL_HEX8 : BL_EL_BEAM2;
+        e.type = element_type(type);
         e.id = tag;
         e.nn = nn;
         e.variant = r->hex_variant;
         memcpy(e.n, idx, (size_t)nn * sizeof(int));
-        if ((st = group_part(r, &r->grp[gi[0]], type == 1, &e.part, &e.mat, &e.sec))) return st;
+        if ((st = group_part(r, &r->grp[gi[0]], e.type == BL_EL_BEAM2, &e.part, &e.mat,
+                             &e.sec)))
+            return st;
         if ((el = bl_model_add_element(r->m, &e)) < 0)
             return bl_ctx_wrap(r->ctx, "%s:%d: ", r->path, r->tline);
     } else {
@@ -415,16 +482,18 @@ static int one_element(mrd *r, int type, int nn, const int *gi, int ng)
     return BL_OK;
 }
 
-static int element_block(mrd *r)
+static int element_block(mrd *r, int *count)
 {
     int dim, etag, type, n, st, gi[64], ng;
     if ((st = get_int(r, "the entity dimension", &dim)) ||
         (st = get_int(r, "the entity tag", &etag)) ||
         (st = get_int(r, "the element type", &type)) ||
-        (st = get_count(r, "the number of elements in the block", &n)))
+        (st = get_count(r, "the number of elements in the block", &n)) ||
+        (st = line_done(r, "$Elements: block header")))
         return st;
+    *count += n;
     int nn = type_nodes(type);
-    if (type != 5 && type != 1 && !is_skipped_type(type))
+    if (element_type(type) < 0 && !is_skipped_type(type))
         return merr(r, BL_EUNSUP, "$Elements: element type %d (%d nodes) is not supported: "
                     "ballast imports 8-node hexahedra (type 5) and 2-node lines (type 1); "
                     "points, triangles and quadrangles are skipped", type, nn);
@@ -436,15 +505,21 @@ static int element_block(mrd *r)
 
 static int sec_elements(mrd *r)
 {
-    int nb, ne, lo, hi, st;
-    if ((st = get_count(r, "the number of element blocks", &nb)) ||
-        (st = get_count(r, "the number of elements", &ne)) ||
+    int nb, ne, lo, hi, st, line, got = 0;
+    if ((st = get_count(r, "the number of element blocks", &nb))) return st;
+    line = r->tline;
+    if ((st = get_count(r, "the number of elements", &ne)) ||
         (st = get_int(r, "the minimum element tag", &lo)) ||
         (st = get_int(r, "the maximum element tag", &hi)))
         return st;
     for (int b = 0; b < nb; b++) {
-        if ((st = element_block(r))) return st;
+        if ((st = element_block(r, &got))) return st;
         if (bl_ctx_check_interrupt(r->ctx, "reading .msh")) return BL_EINTR;
+    }
+    if (got != ne) {
+        r->tline = line;
+        return merr(r, BL_EPARSE, "$Elements: the section header declares %d elements, its %d "
+                    "block(s) hold %d", ne, nb, got);
     }
     return expect(r, "$EndElements");
 }

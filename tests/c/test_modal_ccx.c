@@ -194,8 +194,9 @@ static void static_same(void)
 int main(void)
 {
     compare("C3D8", 1e-6, NMODES, -1);
-    /* imported C3D8I: global internal DOF with ccx's bubble mass (the importer's default) */
-    compare("C3D8I", 1e-6, NMODES, -1);
+    /* C3D8I with global internal DOF and ccx's bubble mass (on request; the default for
+     * every file type is condensed) */
+    compare("C3D8I", 1e-6, NMODES, BL_INCOMPAT_GLOBAL);
     /* condensed, massless bubbles: close for the lowest bending modes only, far above */
     double dcond = compare("C3D8I", 5e-3, 3, BL_INCOMPAT_CONDENSED);
     ASSERT_TRUE(dcond > 0.05);

@@ -1,5 +1,6 @@
 -- test_incompatible.lua: C3D8I with its incompatible-mode DOF kept global (CalculiX's bubble
--- mass, model.h BL_INCOMPAT_GLOBAL; the default for .inp import) vs condensed, from Lua.
+-- mass, model.h BL_INCOMPAT_GLOBAL; on request) vs condensed (the default for every file
+-- type: tests/lua/test_import_checks.lua), from Lua.
 --  * one unit cube, bottom face fixed: 12 node + 9 internal DOF; the bubble mass has rank 1
 --    per direction (P_m = 1 - xi_m^2 is 2/3 at every 2x2x2 Gauss point), so 15 finite
 --    eigenvalues; summed over all of them the effective mass per direction equals r^T M r
@@ -26,7 +27,7 @@ local cube = T.tmp("incompat_cube.inp")
 write(cube, "*NODE\n1,0,0,0\n2,1,0,0\n3,1,1,0\n4,0,1,0\n5,0,0,1\n6,1,0,1\n7,1,1,1\n8,0,1,1\n" ..
   "*ELEMENT, TYPE=C3D8I, ELSET=B\n1, 1, 2, 3, 4, 5, 6, 7, 8\n*NSET, NSET=BOT\n1, 2, 3, 4\n" ..
   MAT .. "*SOLID SECTION, ELSET=B, MATERIAL=S\n*BOUNDARY\nBOT, 1, 3\n")
-local m1 = ballast.import(cube)
+local m1 = ballast.import(cube, { incompatible = "global" })
 T.raises(function() m1:modal { count = 21 } end, "only 15 finite eigenvalues", "singular M")
 local md1 = m1:modal { count = 15 }
 T.eq(md1.ndof, 21, "12 node + 9 internal DOF")
@@ -67,7 +68,7 @@ t[#t + 1] = MAT .. "*SOLID SECTION, ELSET=B, MATERIAL=S\n*BOUNDARY\nROOT, 1, 3\n
 local path = T.tmp("incompat_block.inp")
 write(path, table.concat(t))
 local nel = NX * NY * NZ
-local mg = ballast.import(path)                              -- default: global
+local mg = ballast.import(path, { incompatible = "global" })
 local mc = ballast.import(path, { incompatible = "condensed" })
 local rg, rc = mg:solve_static(), mc:solve_static()
 T.eq(rg.neq - rc.neq, 9 * nel, "9 internal DOF per C3D8I")
