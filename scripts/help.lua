@@ -73,14 +73,29 @@ end
 
 -- ---- names of functions ---------------------------------------------------------------
 
+-- A function may be reachable under several names (bridge.probe is track.probe): keep the
+-- first name that has a section in the docs, else the alphabetically first, so the answer
+-- does not depend on the iteration order of pairs().
+local function add_name(f, name)
+  local old = names[f]
+  if old == nil then names[f] = name; return end
+  local d = load_docs().sections
+  if (d[name] ~= nil) ~= (d[old] ~= nil) then
+    if d[name] then names[f] = name end
+  elseif name < old then
+    names[f] = name
+  end
+end
+
 local function scan(tbl, prefix, seen)
   for k, v in pairs(tbl) do
     if type(k) == "string" and not k:match("^_") then
       if type(v) == "function" then
-        if not names[v] then names[v] = prefix .. k end
+        add_name(v, prefix .. k)
       elseif type(v) == "table" and not seen[v] then
         seen[v] = true
         scan(v, prefix .. k .. ".", seen)
+        seen[v] = nil   -- the same table under another name is scanned there too
       end
     end
   end
@@ -90,8 +105,7 @@ local function build_names()
   names, classes = {}, {}
   local b = ballast_table()
   if type(b) ~= "table" then return end
-  local seen = { [b] = true }
-  scan(b, "ballast.", seen)
+  scan(b, "ballast.", { [b] = true })
   for name, mt in pairs(debug.getregistry()) do
     if type(name) == "string" and type(mt) == "table" then
       local class = name:match("^ballast%.(%u[%w_]*)$")
@@ -102,7 +116,7 @@ local function build_names()
           if type(methods) == "table" then
             for k, v in pairs(methods) do
               if type(k) == "string" and type(v) == "function" and not k:match("^_") then
-                names[v] = names[v] or (class .. ":" .. k)
+                add_name(v, class .. ":" .. k)
               end
             end
           end
@@ -116,10 +130,9 @@ local function build_names()
   for mod in pairs(type(lazy) == "table" and lazy or {}) do
     local ok, m = pcall(require, "ballast." .. mod)
     if ok and type(m) == "table" then
-      seen[m] = true
-      scan(m, mod .. ".", seen)
+      scan(m, mod .. ".", { [m] = true, [b] = true })
     elseif ok and type(m) == "function" then
-      names[m] = names[m] or ("ballast." .. mod)
+      add_name(m, "ballast." .. mod)
     end
   end
 end
