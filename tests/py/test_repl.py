@@ -187,7 +187,7 @@ expect(child, r"ballast> ", "prompt after Modes")
 # whole image): the renderer polls the interrupt flag
 child.sendline("px, py = {}, {}; for i = 1, 400000 do px[i] = i; py[i] = i % 2 end")
 expect(child, r"ballast> ", "plot data")
-child.sendline('ballast.plot{ size = {2000, 1400}, out = os.tmpname() .. ".png", '
+child.sendline('ballast.plot{ size = {2000, 1400}, out = "' + os.path.join(tmp, "heavy.png") + '", '
                'series = { { x = px, y = py, dashed = true, markers = true, width = 30 } } }')
 time.sleep(1.0)
 t0 = time.time()
@@ -197,6 +197,23 @@ check(time.time() - t0 < 5, f"plot stopped {time.time() - t0:.1f} s after Ctrl-C
 expect(child, r"ballast> ", "prompt after interrupting the plot")
 child.sendline("x + 3")
 expect(child, r"\r?\n\r?23\r\n", "session intact after the plot interrupt")
+
+# Ctrl-C during a frame sequence (300 frames, tens of seconds): stops between frames
+child.sendline("bm = ballast.model(); bm:material{ name = 's', E = 1e9, nu = 0.3, rho = 1000 }; "
+               "bm:block{ box = {{0, 0, 0}, {4, 1, 1}}, n = {16, 4, 4} }")
+expect(child, r"ballast> ", "small block model")
+child.sendline('ballast.render_sequence{ model = bm, count = 300, size = {640, 360}, ffmpeg = false, '
+               'out = "' + os.path.join(tmp, "seq.png") + '", '
+               'frames = function(i) return { field = "x", time = i } end }')
+time.sleep(1.5)
+t0 = time.time()
+child.sendintr()
+expect(child, r"interrupted by user", "frame sequence interrupted")
+check(time.time() - t0 < 5, f"sequence stopped {time.time() - t0:.1f} s after Ctrl-C")
+expect(child, r"ballast> ", "prompt after interrupting the sequence")
+check(not os.path.exists(os.path.join(tmp, "heavy.png")), "no PNG from the interrupted plot")
+child.sendline("x + 4")
+expect(child, r"\r?\n\r?24\r\n", "session intact after the sequence interrupt")
 
 # Ctrl-D exits cleanly and writes history
 child.sendeof()
