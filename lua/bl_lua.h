@@ -72,6 +72,9 @@ void bl_lua_open_mbs(lua_State *L);       /* ballast.system, ballast.System (l_m
 /* the bl_modes of the ballast.Modes at idx (borrowed; raises a type error naming it) */
 struct bl_modes;
 struct bl_modes *bl_lua_checkmodes(lua_State *L, int idx);
+/* the bl_profile of the ballast.Profile at idx (borrowed; l_contact.c) */
+struct bl_profile;
+struct bl_profile *bl_lua_checkprofile(lua_State *L, int idx);
 void bl_lua_open_sim(lua_State *L);       /* ballast.simulation (l_sim.c) */
 void bl_lua_open_modal(lua_State *L);     /* Model:modal, ballast.Modes, ballast.load_modes (l_modal.c) */
 

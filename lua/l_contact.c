@@ -157,6 +157,9 @@ static bl_profile *check_profile(lua_State *L, int idx)
     return u->p;
 }
 
+/* The bl_profile of the ballast.Profile at idx (borrowed), for other bindings (bl_lua.h). */
+struct bl_profile *bl_lua_checkprofile(lua_State *L, int idx) { return check_profile(L, idx); }
+
 /* Push a new Profile userdata owning p. */
 static void push_profile(lua_State *L, bl_profile *p)
 {

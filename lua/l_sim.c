@@ -325,7 +325,7 @@ static int l_simulation(lua_State *L)
     bl_modes_rows *rows = NULL;
     if (bl_modes_rows_from_model(ctx, modes, model, nb.v, nb.n, 0, &rows))
         return bl_lua_fail(L, "ballast.simulation: modes");
-    lsim *u = lua_newuserdatauv(L, sizeof *u, 0);
+    lsim *u = lua_newuserdatauv(L, sizeof *u, 1);
     memset(u, 0, sizeof *u);
     luaL_setmetatable(L, SIM_T);
     if (bl_sim_new(ctx, rows, &u->s)) return bl_lua_fail(L, FN);

@@ -86,6 +86,14 @@ void bl_sim_suggest_dt(bl_sim *s, double dt, const char *why)
     }
 }
 
+void bl_sim_limit_dt(bl_sim *s, double dt_max, const char *why)
+{
+    if (dt_max > 0 && dt_max < s->dt_max) {
+        s->dt_max = dt_max;
+        snprintf(s->why_max, sizeof s->why_max, "%s", why ? why : "");
+    }
+}
+
 static int grow(bl_ctx *c, void **p, int *cap, int n, size_t sz)
 {
     return bl_grow(c, p, cap, n + 1, sz, "simulation objects");
@@ -296,11 +304,14 @@ void bl_sim_energy(const bl_sim *s, double *kin, double *strain, double *diss, d
 
 /* Coupling frequencies of the loads' springs with the track (explicit in the integrator):
  * omega^2 = k (1/m + 1/m_base), 1/m_track = sum_k phi_z,k^2 at the stiffest path node. */
-void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why)
+void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why,
+               const char **why_max)
 {
     static char buf[160];
     double rec = s->dt_rec, mx = s->dt_max;
     const char *w = s->why[0] ? s->why : "default";
+    static char wmax[160];
+    snprintf(wmax, sizeof wmax, "%s", s->why_max);
     for (int i = 0; i < s->nl; i++) {
         const sim_load *L = &s->loads[i];
         const bl_sim_load *p = &L->p;
@@ -319,7 +330,10 @@ void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why)
         double lim = INFINITY;
         if (om > 0) lim = 1.0 / om;                      /* ABM4 PECE: |h lambda| < ~1.2 */
         if (rate > 0 && 1.0 / rate < lim) lim = 1.0 / rate, what = "oscillator damper";
-        if (lim < mx) mx = lim;
+        if (lim < mx) {
+            mx = lim;
+            snprintf(wmax, sizeof wmax, "loads[%d] %s", i + 1, what);
+        }
         if (0.1 * lim < rec) {
             rec = 0.1 * lim;
             snprintf(buf, sizeof buf, "loads[%d] %s", i + 1, what);
@@ -340,6 +354,7 @@ void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why)
     if (rec > 1e-3) rec = 1e-3;
     *dt_rec = rec, *dt_max = mx;
     if (why) *why = w;
+    if (why_max) *why_max = wmax;
 }
 
 /* ---- static start ------------------------------------------------------------------------ */
@@ -492,16 +507,25 @@ int bl_sim_init(bl_sim *s, const bl_sim_opts *o)
     if (o) op = *o;
     int st = bl_mbs_init(s->mbs);
     if (!st) st = statics(s);
+    for (int i = 0; i < s->ne && !st; i++)
+        if (s->el[i].dt) {
+            double rec = 0, mx = 0;
+            char why[160];
+            st = s->el[i].dt(s->el[i].self, s, &rec, &mx);
+            snprintf(why, sizeof why, "%s contact", s->el[i].name ? s->el[i].name : "element");
+            bl_sim_suggest_dt(s, rec, why);
+            bl_sim_limit_dt(s, mx, why);
+        }
     if (st) return st;
     double rec, mx;
-    const char *why;
-    bl_sim_dt(s, &rec, &mx, &why);
+    const char *why, *why_max;
+    bl_sim_dt(s, &rec, &mx, &why, &why_max);
     if (op.dt < 0 || !isfinite(op.dt))
         return bl_ctx_error(s->ctx, BL_EINVAL, "dt = %g must be > 0", op.dt);
     if (op.dt == 0) op.dt = rec;
     if (op.dt > mx)
         return bl_ctx_error(s->ctx, BL_EINVAL, "dt = %g s is too large: the explicit coupling is "
-                            "stable only below %.3g s (%s); recommended %.3g s", op.dt, mx, why, rec);
+                            "stable only below %.3g s (%s); recommended %.3g s", op.dt, mx, why_max, rec);
     if (op.every < 0) return bl_ctx_error(s->ctx, BL_EINVAL, "every = %g must be >= 0", op.every);
     s->nevery = op.every > 0 ? (int)fmax(1, floor(op.every / op.dt + 0.5)) : 1;
     s->o = op;
@@ -561,8 +585,11 @@ int bl_sim_run(bl_sim *s, double t_end)
     }
     bl_progress_end(&p);
     s->ctx->quiet = quiet;
-    /* interrupted: the last state goes into the history even off the sampling grid */
-    if (st == BL_EINTR && s->hist->nrow && s->hist->col[s->col_t][s->hist->nrow - 1] < s->mbs->t)
-        record(s);
+    /* the last state (end or Ctrl-C) goes into the history even off the sampling grid */
+    if ((!st || st == BL_EINTR) && s->hist->nrow &&
+        s->hist->col[s->col_t][s->hist->nrow - 1] < s->mbs->t) {
+        int sr = record(s);
+        if (!st) st = sr;
+    }
     return st;
 }

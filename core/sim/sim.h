@@ -58,6 +58,9 @@ typedef struct bl_sim_element {
     int (*columns)(void *self, bl_sim *sim, bl_hist *h);     /* add history columns */
     int (*record)(void *self, bl_sim *sim, bl_hist *h);      /* fill them (current row) */
     int (*update)(void *self, bl_sim *sim);                  /* after every accepted step */
+    /* recommended and maximum stable step after the static start (may be NULL; called by
+     * bl_sim_init, the results go through bl_sim_suggest_dt / bl_sim_limit_dt) */
+    int (*dt)(void *self, bl_sim *sim, double *dt_rec, double *dt_max);
     /* power into the track and bodies from outside [W] and dissipation rate [W], plus the
      * energy it stores [J], at the current state (may be NULL) */
     void (*energy)(void *self, bl_sim *sim, double *stored, double *work_rate,
@@ -83,6 +86,9 @@ int bl_sim_track_body(const bl_sim *s);
 const bl_modes_rows *bl_sim_rows(const bl_sim *s);
 /* A time step an element recommends (the smallest is the default dt), with its reason. */
 void bl_sim_suggest_dt(bl_sim *s, double dt, const char *why);
+/* A hard limit an element imposes (the stability bound of its explicit coupling): a given dt
+ * above the smallest limit is refused by bl_sim_init (BL_EINVAL naming `why`). */
+void bl_sim_limit_dt(bl_sim *s, double dt_max, const char *why);
 
 /* The attachment part of an FFR body (nnodes, nx, nphi: the ux uy uz rows of every node) and
  * omega/zeta from the modal rows r.  Arrays allocated with bl_malloc; release them with
@@ -100,8 +106,10 @@ typedef struct bl_sim_opts {
  * large for the stiffest coupling (BL_EINVAL "dt = .. s is larger than the stable .. s of
  * <what>"), rigid-body modes under a static load. */
 int bl_sim_init(bl_sim *s, const bl_sim_opts *o);
-/* Recommended and maximum stable step [s] of the loads and elements (after init or before). */
-void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why);
+/* Recommended and maximum stable step [s] of the loads and elements (after init or before),
+ * with what sets each (why, why_max may be NULL). */
+void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why,
+               const char **why_max);
 /* Advance n steps (samples the history on its grid). */
 int bl_sim_step(bl_sim *s, int n);
 /* Advance to t_end [s] with a progress bar (simulated time and distance); BL_EINTR on

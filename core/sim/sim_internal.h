@@ -60,7 +60,7 @@ struct bl_sim {
     int nevery;
     double *Qs;              /* [ncols] scratch */
     double dt_rec, dt_max;   /* element suggestions */
-    char why[128];
+    char why[128], why_max[128];
     double lead_speed;
     int has_lead;
     /* energy bookkeeping (trapezoidal rule over accepted steps) */
