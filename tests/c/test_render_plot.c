@@ -138,6 +138,14 @@ static void degenerate_plots(bl_ctx *ctx)
             }
             bl_image_free(&img);
         }
+    /* empty: an error naming the series, at once */
+    bl_series empty = {"empty", 0, zx, zy, 0, 0, 0, 0, 0};
+    bl_plot_opts eo;
+    bl_plot_opts_default(&eo);
+    bl_image *eimg = NULL;
+    ASSERT_EQ_INT(bl_plot_render(ctx, &eo, &empty, 1, &eimg, NULL), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "series 1 ('empty') has no points");
+    ASSERT_TRUE(eimg == NULL);
     disarm();
     ASSERT_EQ_INT(done, 8 * nd);
     ASSERT_EQ_INT(drawn, 8 * nd);

@@ -236,4 +236,8 @@ for name, data in pairs(degenerate) do
   end
 end
 T.check(os.clock() - t0 < 20, string.format("degenerate plots took %.1f s CPU", os.clock() - t0))
+T.raises(function() ballast.plot{ series = { { x = {}, y = {} } }, out = T.tmp("plot_empty.png") } end,
+         "need equal, >= 1", "an empty series is an error, not a hang")
+T.raises(function() ballast.plot{ series = { { x = {0 / 0}, y = {1} } }, out = T.tmp("plot_nan.png") } end,
+         "no finite point", "a series without a finite point is an error")
 T.done()
