@@ -1,7 +1,9 @@
 -- verification_track.lua: the seed's verification track (dissertation Table I, Fig. 1/6):
 -- builds it, checks the static rail deflection under a 100 kN wheel load against a beam on
--- elastic foundation, computes the lowest modes, saves the modes, exports .vtu files for
--- ParaView and renders PNGs.  BALLAST_SMALL=1 runs a coarse, fast version.
+-- elastic foundation (and plots it along the rail), computes the lowest modes with static
+-- corrections at the rail nodes (without them the soil modes capture only a fraction of the
+-- rail's static flexibility: Model:modal's truncation check), saves the modes, exports .vtu
+-- files for ParaView and renders PNGs.  BALLAST_SMALL=1 runs a coarse, fast version.
 --   ballast examples/verification_track.lua [outdir]
 local ballast = require "ballast"
 local track = require "ballast.track"
@@ -49,11 +51,41 @@ ballast.render{ model = model, deform = r, scale = 300, field = "uz", field_scal
                 outlines = true, size = size, title = "verification track: 2 x 100 kN above sleeper " .. mid,
                 out = out .. "/verification_track_static.png" }
 wrote(out .. "/verification_track_static.png", "deformed mesh, uz [mm], x300")
+-- the rail deflection line against the beam-on-elastic-foundation bracket
+local rx, rw = {}, {}
+for k, i in ipairs(layout.rails.right.nodes) do
+  local _, _, uz = r:u(i)
+  rx[k], rw[k] = layout.rails.right.x[k], uz * 1e3
+end
+local xa, xb = layout.sleeper_x[mid], {}
+for j = 0, 200 do xb[j + 1] = layout.length * j / 200 end
+local function boef_line(ks, label)
+  local k = 1 / (1 / 26.5e7 + 2 / ks) / s
+  local beta, ys = (k / (4 * EI)) ^ 0.25, {}
+  for j, x in ipairs(xb) do
+    local bx = beta * math.abs(x - xa)
+    ys[j] = -100e3 * beta / (2 * k) * math.exp(-bx) * (math.cos(bx) + math.sin(bx)) * 1e3
+  end
+  return { x = xb, y = ys, dashed = true, label = label }
+end
+ballast.plot{ series = { { x = rx, y = rw, label = "FE, right rail", markers = true },
+                         boef_line(track.support_stiffness{ width = dx }, "beam on elastic foundation, soft bound"),
+                         boef_line(track.support_stiffness{ width = dx, modulus = "oedometric", spacing = 1e3,
+                                     nu = { ballast = 0.3, subballast = 0.35, subgrade = 0.35 } },
+                                   "beam on elastic foundation, stiff bound") },
+              xlabel = "x along the track [m]", ylabel = "rail deflection uz [mm]",
+              title = string.format("2 x 100 kN above sleeper %d (x = %.2f m)", mid, xa), legend = "lower right",
+              size = small and { 600, 375 } or { 1200, 750 }, out = out .. "/verification_track_rail.png" }
+wrote(out .. "/verification_track_rail.png", "rail deflection line vs beam on elastic foundation")
 
--- modes (the seed used 300)
+-- modes (the seed used 300) and static corrections for unit vertical loads at the rail
+-- nodes, so the basis reproduces the rail's static deflection under a wheel exactly
+-- (without them 300 modes capture well under the 95 % the truncation check asks for)
 local m2 = track.ballasted{ resolution = res }
-local modes = m2:modal{ count = nmodes }
+local modes = m2:modal{ count = nmodes, enrich = { nodes = m2:select{ set = "rail" } } }
 print(modes)
+print(string.format("static flexibility captured at the rail nodes: %.1f %% (worst node), %.1f %% (mean)",
+                    100 * modes.truncation.rail.captured, 100 * modes.truncation.rail.mean))
 local f = modes.frequencies
 local lowest = {}
 for i = 1, math.min(#f, 8) do lowest[i] = string.format("%.2f", f[i]) end

@@ -58,6 +58,27 @@ T.check(tt.warning and tt.warning:find("at rail node " .. tt.rail.node .. " %(uz
 local te = tm:modal{ count = 10, enrich = { nodes = tm:select{ set = "rail" } } }.truncation
 T.near(te.rail.captured, 1, 1e-9, "static corrections at the rail: 100 %")
 
+-- the loads pattern against an independent evaluation: c_s = f . u from Model:solve_static,
+-- c_m = sum_j (phi_j . f)^2 / lambda_j from the shapes (axle load above the middle sleeper)
+do
+  local lm, lay = track.ballasted{ resolution = 0.3 }
+  local a = track.probe.rail_above_sleeper(lm, 6)
+  local b = track.probe.rail_above_sleeper(lm, 6, "left")
+  lm:load{ nodes = { a, b }, force = { 0, 0, -1e5 } }
+  local md = lm:modal{ count = 12 }
+  local r = lm:solve_static()
+  local cs = -1e5 * (select(3, r:u(a)) + select(3, r:u(b)))
+  local cm = 0
+  for j = 1, md.count do
+    local g = -1e5 * (select(3, md:shape(j, a)) + select(3, md:shape(j, b)))
+    cm = cm + g * g / md.lambda[j]
+  end
+  T.near(md.truncation.loads.static, cs, 1e-9, "c_s = f . u_static")
+  T.near(md.truncation.loads.modal, cm, 1e-9, "c_m from the shapes")
+  T.near(md.truncation.loads.captured, cm / cs, 1e-9, "captured share of the axle load")
+  T.check(md.truncation.loads.captured < 0.95, "12 modes miss it: " .. md.truncation.loads.captured)
+end
+
 -- the warning goes to stderr
 local script = T.tmp("trunc_warn.lua")
 local f = assert(io.open(script, "w"))
