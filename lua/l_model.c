@@ -16,6 +16,7 @@
 #include "l_model.h"
 #include "dof.h"
 #include "element.h"
+#include "element_kind.h"
 #include "mesher.h"
 #include "model.h"
 #include "select.h"
@@ -567,7 +568,7 @@ static void thousands(char *buf, size_t n, long long v)
 static int m_tostring(lua_State *L)
 {
     bl_model *m = bl_lua_checkmodel(L, 1);
-    static const char *const tn[] = {"beam", "hex8", "spring", "mass"};
+    const char *const *tn = bl_element_names;
     static const int order[] = {BL_EL_HEX8, BL_EL_BEAM2, BL_EL_SPRING, BL_EL_MASS};
     luaL_Buffer b;
     char n1[32], n2[32], line[160];
@@ -650,9 +651,9 @@ static int m_element(lua_State *L)
 /* model:count(type) -> number of elements of "hex8" / "beam" / "spring" / "mass" */
 static int m_count(lua_State *L)
 {
-    static const char *const tn[] = {"beam", "hex8", "spring", "mass", NULL};
     bl_model *m = bl_lua_checkmodel(L, 1);
-    lua_pushinteger(L, bl_model_count_type(m, luaL_checkoption(L, 2, NULL, tn)));
+    int k = bl_lua_checkenum(L, 2, "Model:count", "the element type", bl_element_names);
+    lua_pushinteger(L, bl_model_count_type(m, k));
     return 1;
 }
 

@@ -24,6 +24,7 @@
 
 #include "assembly.h"
 #include "element.h"
+#include "element_kind.h"
 #include "progress.h"
 
 void bl_assembly_free(bl_assembly **pa)
@@ -49,7 +50,7 @@ int bl_assembly_element_dofs(const bl_assembly *a, int el, int *code, int *node6
 {
     const bl_element *e = &a->model->el[el];
     const bl_dofmap *d = a->dof;
-    int per = e->type == BL_EL_BEAM2 ? 6 : 3, nd = 0;
+    int per = bl_element_kinds[e->type].dof_per_node, nd = 0;
     for (int j = 0; j < e->nn; j++)
         for (int k = 0; k < per; k++) {
             int n6 = 6 * e->n[j] + k, eq = d->eq[n6];
@@ -75,33 +76,16 @@ int bl_assembly_element_matrices(const bl_assembly *a, int el, double *K, double
     int st = BL_OK, n = 0;
     gather_x(m, e, X);
     double *Kp = K || C ? Kl : NULL, *Mp = M || C ? Ml : NULL;
-    switch (e->type) {
-    case BL_EL_BEAM2:
-        n = 12;
-        st = bl_beam_matrices(ctx, X, X + 3, &m->mat[e->mat], &m->sec[e->sec], Kp, Mp);
-        break;
-    case BL_EL_HEX8:
-        n = 24;
-        st = bl_hex8_matrices(ctx, X, &m->mat[e->mat], e->variant, Kp, Mp);
-        break;
-    case BL_EL_SPRING:
-        n = 3 * e->nn;
-        st = bl_spring_matrices(ctx, X, e->nn == 2 ? X + 3 : NULL, e->dir, e->k, e->c, K, C);
-        if (M) memset(M, 0, (size_t)(n * n) * sizeof(double));
-        *nd = n;
-        return st ? bl_ctx_wrap(ctx, "element %d: ", e->id) : BL_OK;
-    case BL_EL_MASS:
-        n = 3;
-        memset(Kl, 0, 9 * sizeof(double));
-        bl_point_mass_matrix(e->m, Ml);
-        break;
-    default: return bl_ctx_error(ctx, BL_EINVAL, "element %d: unknown type %d", e->id, e->type);
-    }
+    const bl_element_kind *kind = bl_element_kind_of(e->type);
+    if (!kind) return bl_ctx_error(ctx, BL_EINVAL, "element %d: unknown type %d", e->id, e->type);
+    n = e->nn * kind->dof_per_node;
+    /* an element with its own damping writes C; the others get Rayleigh damping below */
+    st = kind->matrices(ctx, m, e, X, Kp, Mp, kind->own_damping ? C : NULL);
     if (st) return bl_ctx_wrap(ctx, "element %d: ", e->id);
     size_t sz = (size_t)(n * n) * sizeof(double);
     if (K) memcpy(K, Kl, sz);
     if (M) memcpy(M, Ml, sz);
-    if (C) {
+    if (C && !kind->own_damping) {
         double al = 0, be = 0;
         if (e->mat >= 0) {
             al = m->mat[e->mat].alpha;

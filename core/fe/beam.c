@@ -200,3 +200,10 @@ int bl_beam_matrices(bl_ctx *ctx, const double x1[3], const double x2[3],
     }
     return BL_OK;
 }
+
+int bl_beam_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
+                    double *K, double *M, double *C)
+{
+    (void)C;
+    return bl_beam_matrices(ctx, X, X + 3, &m->mat[e->mat], &m->sec[e->sec], K, M);
+}

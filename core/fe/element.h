@@ -90,6 +90,17 @@ void bl_section_trapezoid(double b_bottom, double b_top, double h, bl_section *s
 /* Check a section's properties are usable by a beam: BL_OK or BL_EINVAL naming the field. */
 int bl_section_check(bl_ctx *ctx, const bl_section *s);
 
+/* The same matrices in the element-table form (element_kind.h, bl_element_matrices_fn):
+ * material, section, variant, spring data taken from the model and the element. */
+int bl_beam_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
+                    double *K, double *M, double *C);
+int bl_hex8_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
+                    double *K, double *M, double *C);
+int bl_spring_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
+                      double *K, double *M, double *C);
+int bl_mass_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
+                    double *K, double *M, double *C);
+
 /* von Mises stress of a Voigt stress vector (xx yy zz xy yz zx). */
 double bl_von_mises(const double s[6]);
 

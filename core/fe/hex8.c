@@ -402,3 +402,10 @@ void bl_hex8_extrapolate(const double *g, int ncomp, double *out)
         }
     }
 }
+
+int bl_hex8_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
+                    double *K, double *M, double *C)
+{
+    (void)C;
+    return bl_hex8_matrices(ctx, X, &m->mat[e->mat], e->variant, K, M);
+}

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "element.h"
+#include "element_kind.h"
 #include "model.h"
 
 bl_model *bl_model_new(bl_ctx *ctx)
@@ -172,18 +173,17 @@ int bl_model_add_part(bl_model *m, const char *name, int hex_variant)
 
 static const char *type_name(int t)
 {
-    static const char *const names[] = {"beam", "hex8", "spring", "mass"};
-    return t >= 0 && t < BL_EL_NTYPES ? names[t] : "?";
+    const bl_element_kind *k = bl_element_kind_of(t);
+    return k ? k->name : "?";
 }
 
 /* Node count, index range and distinctness of an element's nodes. */
 static int check_nodes(const bl_model *m, const bl_element *e, int id)
 {
-    static const int want[BL_EL_NTYPES][2] = {{2, 2}, {8, 8}, {1, 2}, {1, 1}};
     bl_ctx *c = m->ctx;
-    if (e->type < 0 || e->type >= BL_EL_NTYPES)
-        return bl_ctx_error(c, BL_EINVAL, "element %d: unknown type %d", id, e->type);
-    if (e->nn < want[e->type][0] || e->nn > want[e->type][1])
+    const bl_element_kind *k = bl_element_kind_of(e->type);
+    if (!k) return bl_ctx_error(c, BL_EINVAL, "element %d: unknown type %d", id, e->type);
+    if (e->nn < k->nn_min || e->nn > k->nn_max)
         return bl_ctx_error(c, BL_EINVAL, "element %d (%s): %d nodes given", id,
                             type_name(e->type), e->nn);
     for (int i = 0; i < e->nn; i++) {
@@ -207,12 +207,11 @@ static int check_refs(const bl_model *m, const bl_element *e, int id)
     if (e->part < 0 || e->part >= m->npart)
         return bl_ctx_error(c, BL_EINVAL, "element %d (%s): missing part (index %d, model "
                             "has %d parts)", id, tn, e->part, m->npart);
-    if (e->type == BL_EL_BEAM2 || e->type == BL_EL_HEX8) {
-        if (e->mat < 0 || e->mat >= m->nmat)
-            return bl_ctx_error(c, BL_EINVAL, "element %d (%s): missing material", id, tn);
-    }
-    if (e->type == BL_EL_BEAM2 && (e->sec < 0 || e->sec >= m->nsec))
-        return bl_ctx_error(c, BL_EINVAL, "element %d (beam): missing section", id);
+    const bl_element_kind *k = &bl_element_kinds[e->type];
+    if (k->needs_material && (e->mat < 0 || e->mat >= m->nmat))
+        return bl_ctx_error(c, BL_EINVAL, "element %d (%s): missing material", id, tn);
+    if (k->needs_section && (e->sec < 0 || e->sec >= m->nsec))
+        return bl_ctx_error(c, BL_EINVAL, "element %d (%s): missing section", id, tn);
     if (e->type == BL_EL_HEX8 && (e->variant < BL_HEX_FULL || e->variant > BL_HEX_INCOMPATIBLE_TBW))
         return bl_ctx_error(c, BL_EINVAL, "element %d (hex8): unknown variant %d", id,
                             e->variant);
@@ -280,9 +279,9 @@ int bl_model_add_element(bl_model *m, const bl_element *e)
     bl_element *d = &m->el[m->nel];
     *d = *e;
     d->id = id;
-    for (int i = e->nn; i < 8; i++) d->n[i] = -1;
-    if (e->type != BL_EL_BEAM2) d->sec = -1;
-    if (e->type == BL_EL_SPRING || e->type == BL_EL_MASS) d->mat = -1;
+    for (int i = e->nn; i < BL_EL_MAX_NODES; i++) d->n[i] = -1;
+    if (!bl_element_kinds[e->type].needs_section) d->sec = -1;
+    if (!bl_element_kinds[e->type].needs_material) d->mat = -1;
     touch(m);
     return m->nel++;
 }
@@ -427,7 +426,7 @@ void bl_model_node_dofs(const bl_model *m, unsigned char *ndof)
     memset(ndof, 0, (size_t)m->nnodes);
     for (int i = 0; i < m->nel; i++) {
         const bl_element *e = &m->el[i];
-        unsigned char d = e->type == BL_EL_BEAM2 ? 6 : 3;
+        unsigned char d = (unsigned char)bl_element_kinds[e->type].dof_per_node;
         for (int j = 0; j < e->nn; j++)
             if (ndof[e->n[j]] < d) ndof[e->n[j]] = d;
     }

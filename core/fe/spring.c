@@ -68,3 +68,21 @@ void bl_point_mass_matrix(double m, double M[9])
     memset(M, 0, 9 * sizeof(double));
     M[0] = M[4] = M[8] = m;
 }
+
+int bl_spring_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
+                      double *K, double *M, double *C)
+{
+    (void)m;
+    int n = 3 * e->nn;
+    if (M) memset(M, 0, (size_t)(n * n) * sizeof(double)); /* massless */
+    return bl_spring_matrices(ctx, X, e->nn == 2 ? X + 3 : NULL, e->dir, e->k, e->c, K, C);
+}
+
+int bl_mass_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
+                    double *K, double *M, double *C)
+{
+    (void)ctx, (void)m, (void)X, (void)C;
+    if (K) memset(K, 0, 9 * sizeof(double));
+    if (M) bl_point_mass_matrix(e->m, M);
+    return BL_OK;
+}

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "atomic.h"
+#include "element_kind.h"
 #include "io.h"
 
 /* ---- arrays of the .vtu --------------------------------------------------------------- */
@@ -83,14 +84,6 @@ static void write_array_xml(FILE *f, const varr *a, int binary, uint64_t *offset
     }
 }
 
-/* VTK cell type of an element. */
-static int cell_type(const bl_element *e)
-{
-    if (e->type == BL_EL_HEX8) return 12;
-    if (e->type == BL_EL_BEAM2 || (e->type == BL_EL_SPRING && e->nn == 2)) return 3;
-    return 1;
-}
-
 /* Arrays: [0] points, [1..3] connectivity/offsets/types, then point data, then cell data.
  * Returns the count, or a negative status. */
 static int build_arrays(const bl_model *m, const bl_io_field *fields, int nfields, varr *a,
@@ -115,7 +108,7 @@ static int build_arrays(const bl_model *m, const bl_io_field *fields, int nfield
         const bl_element *e = &m->el[i];
         for (int j = 0; j < e->nn; j++) con[k++] = e->n[j];
         off[i] = (int64_t)k;
-        typ[i] = (uint8_t)cell_type(e);
+        typ[i] = (uint8_t)bl_element_vtk_cell(e);
         ci[i] = e->part;
         ci[m->nel + i] = e->type;
         ci[2 * m->nel + i] = e->id;
