@@ -328,5 +328,10 @@ int bl_direct_run(bl_direct *d, const bl_sim_opts *o, double t_end)
     }
     bl_progress_end(&p);
     d->ctx->quiet = quiet;
+    /* the last state (end or Ctrl-C) is recorded even off the sampling grid, as bl_sim does */
+    if ((!st || st == BL_EINTR) && d->hist->nrow && d->hist->col[d->col_t][d->hist->nrow - 1] < d->t) {
+        int sr = record(d);
+        if (!st) st = sr;
+    }
     return st;
 }
