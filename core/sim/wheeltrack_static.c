@@ -82,7 +82,7 @@ static double axle_moment(const bl_wheeltrack *wt, const double A[9])
 static int solve_spin(bl_wheeltrack *wt, const double R0[3], double yaw, double z, double phi,
                       const double V[3], const double *q, double *Om, double A[9])
 {
-    double tol = 1e-12 * wt->o.static_load * wt->o.r0;
+    double tol = 1e-13 * wt->o.static_load * wt->o.r0;
     double o0 = *Om, f0 = axle_moment(wt, A), o1 = o0 * (1 + 1e-6) + 1e-9, f1;
     if (fabs(f0) <= tol) return BL_OK;
     for (int it = 0; it < 20; it++) {
@@ -117,7 +117,7 @@ static int solve_pose(bl_wheeltrack *wt, const double R0[3], double yaw, const d
                       const double *q, double *z, double *phi, double *Om, double A[9])
 {
     double W = wt->o.static_load, lowered = 0;
-    const double step = 2.5e-4, tol = 1e-11;
+    const double step = 2.5e-4, tol = 1e-12;
     for (int it = 0; it < 400; it++) {
         int st = eval_static(wt, R0, yaw, *z, *phi, V, *Om, q, A);
         if (!st && (wt->sd[0].res.ncontact || wt->sd[1].res.ncontact) && V[0] * V[0] + V[1] * V[1] > 0)
