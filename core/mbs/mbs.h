@@ -107,19 +107,8 @@ typedef struct bl_ffr {
     double *amp;             /* [n] max |phi_k| over points and nodes */
 } bl_ffr;
 
-/* Adapter from the modal basis of the FE side (modes.h, dof.h): fill the attachment-node
- * part of `out` (nnodes, nx, nphi) and omega/zeta for the first nmodes columns (0: all,
- * i.e. the eigenmodes followed by the enrichment vectors)
- * from `modes`, for the model nodes nodes[0..nn-1] with coordinates xyz (3 per model node,
- * bl_model.x) and the DOF numbering dm (modes rows are equation numbers of dm, or mapped by
- * modes->rows).  Constrained or absent translations get shape 0.  Arrays are allocated with
- * bl_malloc; release them with bl_ffr_data_release.  Errors: a node out of range, a modes
- * object that does not match dm. */
-struct bl_modes;
-struct bl_dofmap;
-int bl_ffr_data_from_modes(bl_ctx *ctx, const struct bl_modes *modes,
-                           const struct bl_dofmap *dm, const double *xyz, const int *nodes,
-                           int nn, int nmodes, bl_ffr_data *out);
+/* Release the arrays of a bl_ffr_data filled by an adapter that allocates them with
+ * bl_malloc (core/sim/ bl_sim_ffr_data: omega, zeta, nx, nphi). */
 void bl_ffr_data_release(bl_ctx *ctx, bl_ffr_data *d);
 
 /* Build the invariants from `d`.  Errors: n < 1, negative omega/zeta, non-finite data,
