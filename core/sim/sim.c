@@ -327,15 +327,20 @@ void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why,
             rate = p->osc_c * (1 / p->osc_m + ib);
             if (o2 > om) om = o2, what = "oscillator spring";
         }
-        double lim = INFINITY;
-        if (om > 0) lim = 1.0 / om;                      /* ABM4 PECE: |h lambda| < ~1.2 */
+        /* ABM4 PECE on y' = lambda y (sim.md §6): for lambda h = i w h the largest root grows
+         * by 1e-6 per step at w h = 0.1, 1e-4 at 0.3, 0.5 % at 0.9; on the real axis it is
+         * stable for -1.25 < lambda h < 0.  Refused above w h = 0.3 or c h = 1, recommended
+         * w h = 0.1. */
+        double lim = INFINITY, lrec = INFINITY;
+        if (om > 0) lim = 0.3 / om, lrec = 0.1 / om;
         if (rate > 0 && 1.0 / rate < lim) lim = 1.0 / rate, what = "oscillator damper";
+        if (rate > 0 && 0.3 / rate < lrec) lrec = 0.3 / rate;
         if (lim < mx) {
             mx = lim;
             snprintf(wmax, sizeof wmax, "loads[%d] %s", i + 1, what);
         }
-        if (0.1 * lim < rec) {
-            rec = 0.1 * lim;
+        if (lrec < rec) {
+            rec = lrec;
             snprintf(buf, sizeof buf, "loads[%d] %s", i + 1, what);
             w = buf;
         }
