@@ -254,6 +254,26 @@ static void summarize(wt_side *sd, const double R[3], const double a[3])
     o->YQ = fabs(res->Fw[2]) > 0 ? fabs(res->Fw[1] / res->Fw[2]) : 0;
 }
 
+/* Wheel k below its static height by 2 mm, or the axle 50 mm off its static lateral place. */
+static int low_or_off(const bl_wheeltrack *wt, int k, const double R[3], const double A[9])
+{
+    const wt_side *sd = &wt->sd[k];
+    double zc = R[2] + A[7] * (k == BL_WT_RIGHT ? -1 : 1) * wt->o.wheel_offset;
+    double zref = wt->have_static ? wt->zs[k] : sd->rail->Z0 + wt->o.r0;
+    double yref = wt->have_static ? wt->ys : 0.5 * (wt->sd[0].rail->Y0 + wt->sd[1].rail->Y0);
+    return zc < zref - 2e-3 || fabs(R[1] - yref) > 0.05;
+}
+
+/* Status of wheel k after an evaluation: 0 contact, 1 in the air, 2 derailed (no rail
+ * candidate below the wheel -- after a fresh search -- and low_or_off). */
+static int wheel_status(const bl_wheeltrack *wt, int k, const double R[3], const double A[9])
+{
+    const wt_side *sd = &wt->sd[k];
+    if (sd->res.res.ncontact > 0) return 0;
+    if (sd->res.res.status != 2) return 1;
+    return low_or_off(wt, k, R, A) ? 2 : 1;
+}
+
 /* Below the rolling speed v_creep the tangential forces of each contact are scaled by
  * V / v_creep (0 at standstill): creepages are relative velocities over the rolling speed,
  * undefined when it vanishes (Kalker 1990 ch. 1), and with the floor of ecfa.c they would
@@ -303,6 +323,11 @@ int bl_wt_eval(bl_wheeltrack *wt, double t, const double R[3], const double A[9]
                                 bl_wt_side_name(k), r->x[0], r->x[r->n - 1]);
         bl_wt_set_rail(wt, sd, q, qd, R[0]);
         int st = bl_contact_eval(wt->ctx, r, wh, &wt->o.contact, &sd->st, &sd->res.res, NULL);
+        if (!st && sd->res.res.status == 2 && low_or_off(wt, k, R, A)) {
+            /* nothing found, maybe because the slots wait after a loss: search afresh */
+            memset(&sd->st, 0, sizeof sd->st);
+            st = bl_contact_eval(wt->ctx, r, wh, &wt->o.contact, &sd->st, &sd->res.res, NULL);
+        }
         if (st)
             return bl_ctx_wrap(wt->ctx, "wheelset '%s', %s wheel at t = %g s: ", wt->name,
                                bl_wt_side_name(k), t), st;
@@ -320,19 +345,6 @@ int bl_wt_eval(bl_wheeltrack *wt, double t, const double R[3], const double A[9]
         }
     }
     return BL_OK;
-}
-
-/* Status of wheel k after an evaluation: 0 contact, 1 in the air, 2 derailed (no rail
- * candidate below the wheel and the wheel below its static height or 50 mm off laterally). */
-static int wheel_status(const bl_wheeltrack *wt, int k, const double R[3], const double A[9])
-{
-    const wt_side *sd = &wt->sd[k];
-    if (sd->res.res.ncontact > 0) return 0;
-    if (sd->res.res.status != 2) return 1;
-    double zc = R[2] + A[7] * (k == BL_WT_RIGHT ? -1 : 1) * wt->o.wheel_offset;
-    double zref = wt->have_static ? wt->zs[k] : sd->rail->Z0 + wt->o.r0;
-    double yref = wt->have_static ? wt->ys : 0.5 * (wt->sd[0].rail->Y0 + wt->sd[1].rail->Y0);
-    return (zc < zref - 2e-3 || fabs(R[1] - yref) > 0.05) ? 2 : 1;
 }
 
 static int derailed(bl_wheeltrack *wt, int k, double t, const double R[3])

@@ -12,6 +12,12 @@
  *     1e-6), the spin creepage equal to the geometric spin of a coned wheel rolling without
  *     slip, phi = Omega (a . n) / V (Kalker 1990; a the axle, n the contact normal), and no
  *     lateral drift;
+ *  2b. thrown up at 0.3 m/s: both wheels report contact loss at once (time, x = x0 + V t) and
+ *     regain after the ballistic flight 2 v / g' (3 %);
+ *  2c. moved 0.1 m sideways: derailment reported (error + event) with time and position;
+ *  2d. FASTSIM: steady rolling as well; its spin creep force within 25 % of SHE's (7.7 %);
+ *  1b. gauge 1.435 m: the two-point contact of the 2D table (11 mm apart) with opposite
+ *     longitudinal creepages and no axle moment;
  *  3. bad input, each a clear error: a wheelset off the rails (laterally), a wheelset beyond
  *     the rail ends, the right rail given at y > 0 (the convention), a wheel pressed far into
  *     the rail (force sanity), a time step beyond the contact's stability limit, and the
@@ -46,6 +52,8 @@ typedef struct {
 } rig;
 
 /* System: wheelset preset at x0, speed V; rigid rails from -5 to 200 m at Y = -+YR. */
+static int creep_method = BL_CREEP_SHE;
+
 static int build(bl_ctx *ctx, rig *r, const bl_profile *wp, const bl_profile *rp, double YR,
                  double x0, double V, double right_Y)
 {
@@ -64,6 +72,7 @@ static int build(bl_ctx *ctx, rig *r, const bl_profile *wp, const bl_profile *rp
     bl_wheeltrack_opts o;
     bl_wheeltrack_defaults(&o);
     o.wheel = wp, o.rail = rp, o.static_load = r->W;
+    o.contact.creep_method = creep_method;
     return bl_wheeltrack_new(r->s, "ws", r->body, 0, rails, &o, &r->wt);
 }
 
@@ -174,14 +183,81 @@ int main(void)
     int nev;
     bl_wheeltrack_events(r.wt, &nev);
     ASSERT_EQ_INT(nev, 0);
+    double Fy_she = wr->Fy;
+
+    /* 2b. a jump: thrown up at 0.3 m/s the wheels leave the rails and land after about
+     * 2 v / g' (g' = W / m, the vertical load over the mass); events say when and where */
+    bl_body *b = &r.s->bodies[r.body];
+    double t0 = r.s->t, gp2 = r.W / 1568, tland = -1;
+    r.s->y[r.s->nq + b->iv + 2] = 0.3;
+    bl_mbs_state_changed(r.s);
+    for (int i = 0; i < 1000 && !st; i++) {
+        st = bl_mbs_step(r.s, 1.0);
+        if (!st) st = bl_wheeltrack_update(r.wt, r.s);
+        const bl_wheeltrack_event *ev = bl_wheeltrack_events(r.wt, &nev);
+        if (tland < 0 && nev >= 3 && ev[nev - 1].type == BL_WT_REGAIN) tland = ev[nev - 1].t;
+    }
+    ASSERT_EQ_INT(st, 0);
+    const bl_wheeltrack_event *ev = bl_wheeltrack_events(r.wt, &nev);
+    ASSERT_TRUE(nev >= 4);
+    if (nev >= 4) {
+        char line[160];
+        bl_wheeltrack_event_text(r.wt, &ev[0], line, sizeof line);
+        printf("jump: %d events; first: %s; landing after %.4f s (2 v / g' = %.4f s)\n", nev,
+               line, tland - t0, 2 * 0.3 / gp2);
+        ASSERT_STR_CONTAINS(line, "wheel lost contact at t = ");
+        ASSERT_EQ_INT(ev[0].type, BL_WT_LOSS);
+        ASSERT_EQ_INT(ev[1].type, BL_WT_LOSS);
+        ASSERT_TRUE(ev[0].wheel != ev[1].wheel);
+        ASSERT_TRUE(ev[0].t - t0 < 5e-4);            /* the Hertz spring lets go at once */
+        ASSERT_NEAR(ev[0].x, 1.0 + 30 * ev[0].t, 1e-6);
+        ASSERT_NEAR(tland - t0, 2 * 0.3 / gp2, 0.03);  /* flight + release/compression */
+    }
+
+    /* 2c. derailment: the wheelset moved 0.1 m sideways at the same height */
+    double ysave = r.s->y[b->iq + 1];
+    r.s->y[b->iq + 1] += 0.1;
+    ASSERT_EQ_INT(bl_wheeltrack_update(r.wt, r.s), BL_EDIVERGE);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "derailed at t = ");
+    printf("derailment: %s\n", bl_ctx_message(ctx));
+    ev = bl_wheeltrack_events(r.wt, &nev);
+    ASSERT_EQ_INT(ev[nev - 1].type, BL_WT_DERAIL);
+    bl_ctx_clear(ctx);
+    r.s->y[b->iq + 1] = ysave;
 
     /* 3a. force sanity: the wheel pushed 5 mm into the rail */
-    bl_body *b = &r.s->bodies[r.body];
     r.s->y[b->iq + 2] -= 5e-3;
     ASSERT_EQ_INT(bl_wheeltrack_update(r.wt, r.s), BL_EINVAL);
     ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "beyond any physical wheel load");
     ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "right rail at y < 0");
     bl_ctx_clear(ctx);
+    unbuild(&r);
+
+    /* 2d. FASTSIM instead of Shen-Hedrick-Elkins: steady rolling too; the spin creep force
+     * of the coned wheel against SHE's (Kalker's linear spin coefficient C23, saturated) */
+    creep_method = BL_CREEP_FASTSIM;
+    ASSERT_EQ_INT(build(ctx, &r, wp, rp, YR, 1.0, 30.0, -YR), 0);
+    bl_mbs_init(r.s);
+    ASSERT_EQ_INT(bl_wheeltrack_equilibrium(&r.wt, 1, r.s, NULL), 0);
+    wr = bl_wheeltrack_result(r.wt, BL_WT_RIGHT), wl = bl_wheeltrack_result(r.wt, BL_WT_LEFT);
+    bl_mbs_set_integrator(r.s, &oo);
+    bl_mbs_body_state(r.s, r.body, R, NULL, NULL, NULL);
+    z0 = R[2], dz = 0, dN = 0;
+    for (int i = 0; i < 500 && !st; i++) {
+        st = bl_mbs_step(r.s, 1.0);
+        if (!st) st = bl_wheeltrack_update(r.wt, r.s);
+        bl_mbs_body_state(r.s, r.body, R, NULL, NULL, NULL);
+        dz = fmax(dz, fabs(R[2] - z0));
+        dN = fmax(dN, fabs(wr->Fw[2] + wl->Fw[2] - r.W) / r.W);
+    }
+    ASSERT_EQ_INT(st, 0);
+    printf("FASTSIM: max |dz| %.3g m, max |sum Fz - W|/W %.3g, xi %.3g, spin creep Fy %.1f N "
+           "(SHE %.1f N)\n", dz, dN, wr->xi, wr->Fy, Fy_she);
+    ASSERT_TRUE(dz < 1e-8 && dN < 1e-6);
+    ASSERT_TRUE(fabs(wr->xi) < 1e-5);
+    ASSERT_TRUE(wr->Fy * Fy_she > 0);
+    ASSERT_NEAR(wr->Fy, Fy_she, 0.25);
+    creep_method = BL_CREEP_SHE;
     unbuild(&r);
 
     /* 1b. gauge 1.435 m: the centred S1002 touches UIC60 at two points 11 mm apart (2D table:
