@@ -378,6 +378,7 @@ static int m_modal(lua_State *L)
     bl_ctx *ctx = bl_lua_ctx(L);
     bl_modal_opts o;
     modal_opts(L, &o);
+    int check = bl_lua_optboolean_field(L, 2, fn, "check", 1);   /* before any allocation */
     ldamp dmp;
     int *enodes = NULL, enn = 0, emask = 0;
     if (lua_getfield(L, 2, "enrich") != LUA_TNIL) {
@@ -385,7 +386,6 @@ static int m_modal(lua_State *L)
         lua_remove(L, -2); /* the enrich table; the node scratch stays */
     } else
         lua_pop(L, 1);
-    int check = bl_lua_optboolean_field(L, 2, fn, "check", 1);
     damping_parse(L, &dmp);
     bl_assembly *a = NULL;
     lmodes *u = push_modes(L);
@@ -486,6 +486,38 @@ static int modes_shape(lua_State *L)
     return 6;
 }
 
+/* modes:displacements(q) -> {ux1, uy1, uz1, ux2, ...} (3 per model node) of u = Phi q, for q
+ * the ncols modal coordinates (a table, e.g. sim:state().q).  Constrained DOF are 0. */
+static int modes_displacements(lua_State *L)
+{
+    lmodes *u = checkmodes(L, 1);
+    const char *fn = "Modes:displacements";
+    if (!u->eq_node) return luaL_error(L, "%s: no node map (load the modes with their model)", fn);
+    luaL_checktype(L, 2, LUA_TTABLE);
+    int nq = (int)luaL_len(L, 2), n = u->m->ncols;
+    if (nq != n)
+        return luaL_error(L, "%s: q has %d entries, the basis has %d columns (modes + static "
+                          "corrections)", fn, nq, n);
+    double *q = lua_newuserdatauv(L, sizeof(double) * (size_t)(n + 1), 0);
+    double *v = lua_newuserdatauv(L, sizeof(double) * (size_t)(u->m->ndof + 1), 0);
+    for (int k = 0; k < n; k++) {
+        lua_geti(L, 2, k + 1);
+        int ok;
+        q[k] = lua_tonumberx(L, -1, &ok);
+        if (!ok || !isfinite(q[k]))
+            return luaL_error(L, "%s: q[%d] must be a finite number", fn, k + 1);
+        lua_pop(L, 1);
+    }
+    if (bl_modes_superpose(u->m, q, n, 1, v)) return bl_lua_fail(L, fn);
+    lua_createtable(L, 3 * u->nnodes, 0);
+    for (int i = 1; i <= 3 * u->nnodes; i++) lua_pushnumber(L, 0), lua_seti(L, -2, i);
+    for (int r = 0; r < u->m->ndof; r++) {
+        int g = u->m->rows ? u->m->rows[r] : r, nd = u->eq_node[g], d = u->eq_dof[g];
+        if (nd >= 0 && d < 3) lua_pushnumber(L, v[r]), lua_seti(L, -2, 3 * nd + d + 1);
+    }
+    return 1;
+}
+
 /* modes:restrict(nodes) -> Modes with only the rows of those nodes (nodal elimination) */
 static int modes_restrict(lua_State *L)
 {
@@ -524,7 +556,7 @@ static int modes_participation(lua_State *L)
 {
     lmodes *u = checkmodes(L, 1);
     static const char *const dirs[] = {"x", "y", "z", NULL};
-    int d = luaL_checkoption(L, 2, NULL, dirs);
+    int d = bl_lua_checkenum(L, 2, "Modes:participation", "the direction", dirs);
     lua_Integer nm = u->m->ncols;
     luaL_checktype(L, 3, LUA_TUSERDATA);
     bl_model *model = bl_lua_checkmodel(L, 3);
@@ -624,25 +656,16 @@ static int modes_write_vtu(lua_State *L)
     return 1;
 }
 
-static void push_array(lua_State *L, const double *v, int n)
-{
-    lua_createtable(L, n, 0);
-    for (int j = 0; j < n; j++) {
-        lua_pushnumber(L, v[j]);
-        lua_seti(L, -2, j + 1);
-    }
-}
-
 static int modes_index(lua_State *L)
 {
     lmodes *u = checkmodes(L, 1);
     const char *k = luaL_checkstring(L, 2);
     bl_modes *m = u->m;
-    if (!strcmp(k, "frequencies")) push_array(L, m->freq, m->nmodes);
-    else if (!strcmp(k, "enrich_frequencies")) push_array(L, m->freq + m->nmodes, m->nenrich);
-    else if (!strcmp(k, "lambda")) push_array(L, m->lambda, m->ncols);
-    else if (!strcmp(k, "residuals")) push_array(L, m->resid, m->ncols);
-    else if (!strcmp(k, "zeta")) push_array(L, m->zeta, m->ncols);
+    if (!strcmp(k, "frequencies")) bl_lua_pushvec(L, m->freq, m->nmodes);
+    else if (!strcmp(k, "enrich_frequencies")) bl_lua_pushvec(L, m->freq + m->nmodes, m->nenrich);
+    else if (!strcmp(k, "lambda")) bl_lua_pushvec(L, m->lambda, m->ncols);
+    else if (!strcmp(k, "residuals")) bl_lua_pushvec(L, m->resid, m->ncols);
+    else if (!strcmp(k, "zeta")) bl_lua_pushvec(L, m->zeta, m->ncols);
     else if (!strcmp(k, "count")) lua_pushinteger(L, m->nmodes);
     else if (!strcmp(k, "nenrich")) lua_pushinteger(L, m->nenrich);
     else if (!strcmp(k, "ndof")) lua_pushinteger(L, m->ndof);
@@ -683,6 +706,7 @@ static int modes_len(lua_State *L)
 void bl_lua_open_modal(lua_State *L)
 {
     static const luaL_Reg methods[] = {{"save", modes_save}, {"shape", modes_shape},
+                                       {"displacements", modes_displacements},
                                        {"restrict", modes_restrict},
                                        {"participation", modes_participation},
                                        {"write_vtu", modes_write_vtu}, {NULL, NULL}};
