@@ -15,6 +15,10 @@
 -- track.probe.*      rail/ballast/subgrade/bridge probe nodes by meaning.
 -- Coordinates: x along the track (0 = start of the flexible rail), y lateral, z up; the
 -- ballast top is at z = -0.135 and the rail axis at z = 0.06924 as in Appendix A.  SI units.
+-- Rail sides (docs/api/track.md "Rail sides", the one convention of ballast): y points to
+-- the left of a vehicle running towards +x, so the right rail is at y = -gauge/2.  Every
+-- builder numbers the right rail's elements and pads before the left's, in a fixed order
+-- (no pairs() over string keys), so a model is the same in every process.
 -- Geometry, boundary conditions and the estimate are derived in docs/theory/track.md.
 local ballast = require "ballast"
 
