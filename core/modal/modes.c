@@ -3,6 +3,7 @@
  * factors, restriction of rows to a DOF subset ("nodal elimination", seed §2.2) and column
  * removal.  File I/O is in modes_io.c; the solver that fills it is modal.c.
  */
+#include <cblas.h>
 #include "modes.h"
 
 #include <math.h>
@@ -68,6 +69,21 @@ void bl_modes_update_freq(bl_modes *m)
 {
     for (int j = 0; j < m->ncols; j++)
         m->freq[j] = m->lambda[j] > 0 ? sqrt(m->lambda[j]) / (2.0 * M_PI) : 0.0;
+}
+
+int bl_modes_superpose(const bl_modes *m, const double *Q, int nq, int nf, double *U)
+{
+    if (nq != m->ncols)
+        return bl_ctx_error(m->ctx, BL_EINVAL, "modal superposition: %d modal coordinates given, "
+                            "the basis has %d columns", nq, m->ncols);
+    if (nf < 1 || m->ndof < 1) return BL_OK;
+    if (nf == 1)
+        cblas_dgemv(CblasColMajor, CblasNoTrans, m->ndof, m->ncols, 1.0, m->phi, m->ndof, Q, 1,
+                    0.0, U, 1);
+    else
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, m->ndof, nf, m->ncols, 1.0,
+                    m->phi, m->ndof, Q, m->ncols, 0.0, U, m->ndof);
+    return BL_OK;
 }
 
 const double *bl_modes_shape(const bl_modes *m, int j)

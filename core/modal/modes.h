@@ -54,6 +54,12 @@ void bl_modes_update_freq(bl_modes *m);
  * in [0, ncols). */
 const double *bl_modes_shape(const bl_modes *m, int j);
 
+/* Modal superposition u = Phi q (seed eq. 2.3.3 with the reference frame fixed; SPEC §2.5):
+ * for nf frames of modal coordinates Q (ncols x nf, column-major, nq = ncols rows: every
+ * column of the basis), U = Phi Q (ndof x nf, column-major) as one BLAS-3 product (dgemv for
+ * one frame).  Arrays caller-allocated.  Errors: nq != ncols. */
+int bl_modes_superpose(const bl_modes *m, const double *Q, int nq, int nf, double *U);
+
 /* Modal damping (eq. numbers of docs/theory/modal.md §5).  Each sets zeta[] and cdiag[] for
  * every column and drops cfull.
  *   uniform:  zeta_i = zeta                        (zeta >= 0)
