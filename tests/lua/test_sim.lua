@@ -74,6 +74,22 @@ T.near(hr.probes.mid.uz[1], exact, 5e-3, "static start: deflection under the wei
 T.near(hr.probes.mid.uz[#hr.t], exact, 5e-3, "and it stays there (no drop transient)")
 T.abs(hr.loads[1].force[#hr.t], P, 1e-6 * P, "the rail carries the weight")
 
+-- several loads share the track: the track is linear, so two forces give the sum of the two
+-- single runs (superposition), to round-off
+local function run_loads(loads)
+  return ballast.simulation{ model = m, modes = modes, progress = false, loads = loads, t_end = 0.3,
+    dt = 1e-4, every = 1e-2, probes = { mid = { node = mid } } }:run().probes.mid.uz
+end
+local f1 = { path = path, force = {0, 0, -1e4}, speed = 20 }
+local f2 = { path = path, force = {0, 0, -2e4}, speed = 20, x0 = -3 }
+local u1, u2, u12 = run_loads{ f1 }, run_loads{ f2 }, run_loads{ f1, f2 }
+local dmax, umax = 0, 0
+for i = 1, #u12 do
+  dmax = math.max(dmax, math.abs(u12[i] - u1[i] - u2[i]))
+  umax = math.max(umax, math.abs(u12[i]))
+end
+T.check(umax > 0 and dmax <= 1e-9 * umax, "two loads = the sum of the single runs (" .. dmax / umax .. ")")
+
 -- bad input names the field
 local function sim_of(t)
   local base = { model = m, modes = modes, progress = false, t_end = 0.01,
