@@ -436,7 +436,11 @@ int bl_repl(lua_State *L)
         chunklen = 0;
         if (status == LUA_OK) status = bl_docall(L, 0, LUA_MULTRET);
         if (status == LUA_OK) print_results(L, base);
-        else bl_report(L, status);
+        else {
+            bl_report(L, status);
+            /* the Ctrl-C that stopped it is spent: not a second one at the next prompt */
+            bl_runner_take_interrupt(L);
+        }
         lua_settop(L, base);
     }
     free(chunk);

@@ -197,6 +197,7 @@ check(time.time() - t0 < 5, f"plot stopped {time.time() - t0:.1f} s after Ctrl-C
 expect(child, r"ballast> ", "prompt after interrupting the plot")
 child.sendline("x + 3")
 expect(child, r"\r?\n\r?23\r\n", "session intact after the plot interrupt")
+check("^C" not in child.before, f"one Ctrl-C, one prompt (no second '^C' prompt): {child.before!r}")
 
 # Ctrl-C during a frame sequence (300 frames, tens of seconds): stops between frames
 child.sendline("bm = ballast.model(); bm:material{ name = 's', E = 1e9, nu = 0.3, rho = 1000 }; "
