@@ -16,6 +16,10 @@
 
 #include "wheeltrack_sim.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 typedef struct wt_sim {
     bl_ctx *ctx;
     bl_wheeltrack *wt;
@@ -25,6 +29,8 @@ typedef struct wt_sim {
     double y0, yaw;
     int placed;
     char name[32];
+    int have_pitch;          /* unwrapping of the recorded pitch: */
+    double pitch, tpitch;    /*   last value and its time */
 } wt_sim;
 
 void bl_wheeltrack_sim_defaults(bl_wheeltrack_sim_opts *o)
@@ -98,6 +104,16 @@ static int h_record(void *self, bl_sim *sim, bl_hist *h)
     double xb[3] = {A[0], A[3], A[6]};
     double pitch = atan2(-(xb[0] * Aw[2] + xb[1] * Aw[5] + xb[2] * Aw[8]),
                          xb[0] * Aw[0] + xb[1] * Aw[3] + xb[2] * Aw[6]);
+    /* unwrapped: the turn count that puts it nearest to the last value advanced at the
+     * current spin rate (any sampling interval at a steady spin) */
+    double om[3], wb[3], t = w->mbs->t;
+    bl_mbs_body_state(w->mbs, w->body, NULL, NULL, NULL, om);
+    bl_mat3t_vec(A, om, wb);
+    if (w->have_pitch) {
+        double pred = w->pitch + wb[1] * (t - w->tpitch);
+        pitch += 2 * M_PI * floor((pred - pitch) / (2 * M_PI) + 0.5);
+    }
+    w->pitch = pitch, w->tpitch = t, w->have_pitch = 1;
     double bv[6] = {R[0], R[1], R[2], roll, yaw, pitch};
     for (int i = 0; i < 6; i++) bl_hist_set(h, w->col0 + i, bv[i]);
     for (int s = 0; s < 2; s++) {

@@ -101,75 +101,135 @@ static int solve_spin(bl_wheeltrack *wt, const double R0[3], double yaw, double 
     return BL_OK;
 }
 
-/* (dz, dphi) from the wanted vertical moves dzk of the two contact points at levers yk. */
-static void split_move(const double dzk[2], const double yk[2], double *dz, double *dphi)
+/* The pose solve works in the heights u_k = z + y_k phi of the two wheels (y_k = -+ the
+ * wheel offset: a parametrization of (z, phi)); F_k(u_k) falls as wheel k rises. */
+typedef struct pose {
+    bl_wheeltrack *wt;
+    const double *R0, *V, *q;
+    double yaw, Om, y[2], u[2];
+    double A[9];
+    double Fz[2], Mx;         /* of the last evaluation */
+    int nin;
+} pose;
+
+static int pose_eval(pose *P)
 {
-    double den = yk[0] - yk[1];
-    *dphi = fabs(den) > 1e-6 ? (dzk[0] - dzk[1]) / den : 0;
-    *dz = dzk[0] - yk[0] * *dphi;
-    *dz = fmax(-1e-3, fmin(1e-3, *dz));
-    *dphi = fmax(-1e-3, fmin(1e-3, *dphi));
+    double phi = (P->u[0] - P->u[1]) / (P->y[0] - P->y[1]), z = P->u[0] - P->y[0] * phi;
+    int st = eval_static(P->wt, P->R0, P->yaw, z, phi, P->V, P->Om, P->q, P->A);
+    if (st) return st;
+    P->Mx = 0, P->nin = 0;
+    for (int k = 0; k < 2; k++) {
+        const bl_contact_result *r = &P->wt->sd[k].res.res;
+        P->Fz[k] = r->Fw[2], P->Mx += r->Fw[3];
+        P->nin += r->ncontact > 0;
+    }
+    return BL_OK;
 }
 
-/* Newton-like Hertz update of z and phi until both wheels carry static_load without a roll
- * moment.  Returns 0, or an error naming the wheel that finds no rail. */
+/* Height of wheel k where F_k = Wk (the other wheel held): a Hertz-law first step, bracket,
+ * then Illinois regula falsi (robust where a second contact appears: F_k jumps in slope). */
+static int wheel_height(pose *P, int k, double Wk, double tol)
+{
+    double u0 = P->u[k], f0 = P->Fz[k] - Wk;
+    if (fabs(f0) <= tol) return BL_OK;
+    const bl_contact_result *r = &P->wt->sd[k].res.res;
+    int b = dominant(r);
+    double step = -2.5e-4;
+    if (b >= 0 && P->Fz[k] > 0) {
+        double d = r->c[b].delta, nz = fmax(0.2, r->c[b].n[2]);
+        step = -(d * pow(fmax(Wk, 1e-3 * P->wt->o.static_load) / P->Fz[k], 2.0 / 3.0) - d) / nz;
+        if (fabs(step) < 1e-12) step = f0 > 0 ? 1e-12 : -1e-12;
+    }
+    double u1 = u0 + step, f1 = 0;
+    int st;
+    for (int it = 0; it < 60; it++) {              /* bracket */
+        P->u[k] = u1;
+        if ((st = pose_eval(P))) return st;
+        f1 = P->Fz[k] - Wk;
+        if (fabs(f1) <= tol || f1 * f0 < 0) break;
+        u0 = u1, f0 = f1;
+        u1 += step, step *= 1.6;
+        if (fabs(step) > 2e-3) step = step > 0 ? 2e-3 : -2e-3;
+    }
+    if (fabs(f1) <= tol || f1 * f0 > 0) return BL_OK;
+    int side = 0;
+    for (int it = 0; it < 80; it++) {              /* Illinois */
+        double u = (u0 * f1 - u1 * f0) / (f1 - f0);
+        P->u[k] = u;
+        if ((st = pose_eval(P))) return st;
+        double f = P->Fz[k] - Wk;
+        if (fabs(f) <= tol || fabs(u1 - u0) < 1e-15) return BL_OK;
+        if (f * f1 < 0) {
+            u0 = u1, f0 = f1;
+            side = 0;
+        } else if (++side > 1) {
+            f0 *= 0.5;
+        }
+        u1 = u, f1 = f;
+    }
+    return BL_OK;
+}
+
+/* z, phi and the spin where both wheels carry static_load with no roll or axle moment.
+ * Returns 0, or an error naming the wheel that finds no rail. */
 static int solve_pose(bl_wheeltrack *wt, const double R0[3], double yaw, const double V[3],
                       const double *q, double *z, double *phi, double *Om, double A[9])
 {
     double W = wt->o.static_load, lowered = 0;
-    const double step = 2.5e-4, tol = 1e-12;
-    for (int it = 0; it < 400; it++) {
-        int st = eval_static(wt, R0, yaw, *z, *phi, V, *Om, q, A);
-        if (!st && (wt->sd[0].res.ncontact || wt->sd[1].res.ncontact) && V[0] * V[0] + V[1] * V[1] > 0)
-            st = solve_spin(wt, R0, yaw, *z, *phi, V, q, Om, A);
-        if (st) return st;
-        double Fz[2], yk[2], dzk[2], Mx = 0;
-        int nin = 0;
-        for (int k = 0; k < 2; k++) {
-            const bl_contact_result *r = &wt->sd[k].res.res;
-            Fz[k] = r->Fw[2], Mx += r->Fw[3];
-            int b = dominant(r);
-            yk[k] = b >= 0 ? r->c[b].p_w[1] - R0[1] : (k == BL_WT_RIGHT ? -1 : 1) * wt->o.wheel_offset;
-            nin += b >= 0;
+    const double tol = 1e-12;
+    pose P = {.wt = wt, .R0 = R0, .V = V, .q = q, .yaw = yaw, .Om = *Om};
+    P.y[0] = -wt->o.wheel_offset, P.y[1] = wt->o.wheel_offset;
+    for (int k = 0; k < 2; k++) P.u[k] = *z + P.y[k] * *phi;
+    int st = pose_eval(&P);
+    while (!st && P.nin == 0) {                    /* lower until a wheel touches */
+        for (int k = 0; k < 2; k++) P.u[k] -= 2.5e-4;
+        lowered += 2.5e-4;
+        if (lowered > 0.04) {
+            int k = wt->sd[0].res.res.status == 2 ? 0 : 1;
+            return bl_ctx_error(wt->ctx, BL_EINVAL, "wheelset '%s': the %s wheel is off "
+                                "the rails at x = %g m, y = %g m (no rail below it within "
+                                "%g mm of the nominal height %g m; rails at y = %g and %g "
+                                "m)", wt->name, bl_wt_side_name(k), R0[0], R0[1],
+                                40.0, wt->sd[k].rail->Z0 + wt->o.r0,
+                                wt->sd[0].rail->Y0, wt->sd[1].rail->Y0);
         }
-        if (nin == 2 && fabs(Fz[0] + Fz[1] - W) <= tol * W &&
-            fabs(Mx) <= tol * W * wt->o.wheel_offset)
-            return BL_OK;
-        if (nin == 0) {
-            *z -= step, lowered += step;
-            if (lowered > 0.04) {
-                int k = wt->sd[0].res.res.status == 2 ? 0 : 1;
-                return bl_ctx_error(wt->ctx, BL_EINVAL, "wheelset '%s': the %s wheel is off "
-                                    "the rails at x = %g m, y = %g m (no rail below it within "
-                                    "%g mm of the nominal height %g m; rails at y = %g and %g "
-                                    "m)", wt->name, bl_wt_side_name(k), R0[0], R0[1],
-                                    40.0, wt->sd[k].rail->Z0 + wt->o.r0,
-                                    wt->sd[0].rail->Y0, wt->sd[1].rail->Y0);
-            }
-            continue;
-        }
-        /* loads that cancel the roll moment: y_R W_R + y_L W_L = -(Mx - sum y_k F_k) */
-        double Mlat = Mx - yk[0] * Fz[0] - yk[1] * Fz[1];
-        double WR = (-Mlat - yk[1] * W) / (yk[0] - yk[1]);
-        WR = fmax(0.02 * W, fmin(0.98 * W, WR));
-        double Wk[2] = {WR, W - WR};
-        for (int k = 0; k < 2; k++) {
-            const bl_contact_result *r = &wt->sd[k].res.res;
-            int b = dominant(r);
-            if (b < 0 || !(Fz[k] > 0)) {
-                dzk[k] = -step;
-                continue;
-            }
-            double d = r->c[b].delta, nz = fmax(0.2, r->c[b].n[2]);
-            dzk[k] = -(d * pow(Wk[k] / Fz[k], 2.0 / 3.0) - d) / nz;
-        }
-        double dz, dphi;
-        split_move(dzk, yk, &dz, &dphi);
-        *z += dz, *phi += dphi;
+        st = pose_eval(&P);
     }
+    for (int it = 0; it < 100 && !st; it++) {
+        if (V[0] * V[0] + V[1] * V[1] > 0) {
+            double phi_now = (P.u[0] - P.u[1]) / (P.y[0] - P.y[1]);
+            st = solve_spin(wt, R0, yaw, P.u[0] - P.y[0] * phi_now, phi_now, V, q, &P.Om, P.A);
+            if (!st) st = pose_eval(&P);
+            if (st) break;
+        }
+        /* 1e-12 of the load (the run's fixed point over the track deflection needs it); where
+         * the contact search's round-off keeps it above that, 1e-9 after 30 passes */
+        double tl = it < 30 ? tol : 1e-9;
+        if (P.nin == 2 && fabs(P.Fz[0] + P.Fz[1] - W) <= tl * W &&
+            fabs(P.Mx) <= 100 * tl * W * wt->o.wheel_offset) {
+            *phi = (P.u[0] - P.u[1]) / (P.y[0] - P.y[1]), *z = P.u[0] - P.y[0] * *phi;
+            *Om = P.Om;
+            memcpy(A, P.A, sizeof P.A);
+            return BL_OK;
+        }
+        /* loads that cancel the roll moment: y_R W_R + y_L W_L = -(Mx - sum y_k F_k), with
+         * the contact points' levers */
+        double yk[2];
+        for (int k = 0; k < 2; k++) {
+            const bl_contact_result *r = &wt->sd[k].res.res;
+            int b = dominant(r);
+            yk[k] = b >= 0 ? r->c[b].p_w[1] - R0[1] : P.y[k];
+        }
+        double Mlat = P.Mx - yk[0] * P.Fz[0] - yk[1] * P.Fz[1];
+        double WR = fmax(0.02 * W, fmin(0.98 * W, (-Mlat - yk[1] * W) / (yk[0] - yk[1])));
+        double Wk[2] = {WR, W - WR};
+        for (int k = 0; k < 2 && !st; k++) st = wheel_height(&P, k, Wk[k], 0.1 * tol * W);
+    }
+    if (st) return st;
     return bl_ctx_error(wt->ctx, BL_EDIVERGE, "wheelset '%s': no static equilibrium on the "
-                        "rails found at x = %g m (sum N = %g N, static_load %g N)", wt->name,
-                        R0[0], wt->sd[0].res.N + wt->sd[1].res.N, W);
+                        "rails found at x = %g m (sum of vertical wheel forces %.9g N, "
+                        "static_load %.9g N, roll moment %g N m)", wt->name, R0[0],
+                        P.Fz[0] + P.Fz[1], W, P.Mx);
 }
 
 int bl_wheeltrack_statics(bl_wheeltrack *wt, bl_mbs *s, const double *q, double *Q)
@@ -275,8 +335,37 @@ static double stiff_gain(const double *g, const double *w2, int m, double kc, do
     return kc * c;
 }
 
-/* Time-step figures of wheel k at its last evaluation: the contact frequency *om (0 if not in
- * contact) and the largest stable step *hmax. */
+/* Contact frequency *om and largest stable step *h (at most hcap) for the modal
+ * participations g of one rail point: the highest fixed point of
+ * omega = sqrt(k_eff(omega) (1/m_w + 1/m_r(omega))), iterated from above (all modes as mass;
+ * the map is monotone, so the iteration decreases to it), then the stiff-mode loop gain. */
+static void point_dt(const double *g, const double *w2, int m, double kc, double mw,
+                     double hcap, double *om, double *h)
+{
+    double o = 0;
+    for (int j = 0; j < m; j++) o += g[j] * g[j];
+    o = sqrt(kc * (1.0 / mw + o));
+    for (int it = 0; it < 200; it++) {
+        double inv_mr = 0, cqs = 0;
+        for (int j = 0; j < m; j++) {
+            double g2 = g[j] * g[j];
+            if (w2[j] < o * o) inv_mr += g2;
+            else cqs += g2 / w2[j];
+        }
+        double on = sqrt(1.0 / (1.0 / kc + cqs) * (1.0 / mw + inv_mr));
+        if (!(on < o * (1 - 1e-12))) break;
+        o = on;
+    }
+    *om = o;
+    double hh = fmin(hcap, BL_WT_STAB / o);
+    while (stiff_gain(g, w2, m, kc, hh) > BL_WT_GAIN && hh > 1e-9) hh /= 1.1;
+    *h = hh;
+}
+
+/* Time-step figures of wheel k from its last evaluation: the contact frequency *om (0 if not
+ * in contact) and the largest stable step *hmax -- at the contact point and, with the same
+ * contact (load, profile point, normal), at every node and element middle of the flexible
+ * rail, which the wheel will pass (a start on the rigid rail end must not set the step). */
 static void wheel_dt(bl_wheeltrack *wt, bl_mbs *s, int k, double *om, double *hmax)
 {
     wt_side *sd = &wt->sd[k];
@@ -293,36 +382,22 @@ static void wheel_dt(bl_wheeltrack *wt, bl_mbs *s, int k, double *om, double *hm
         double G = wt->o.contact.E / (2 * (1 + wt->o.contact.nu));
         rate = G * c->hertz.a * c->hertz.b * kk.C11 / (fmax(V, wt->o.v_creep) * mw);
     }
-    if (rate > 0) *hmax = BL_WT_STAB_CREEP / rate;
-    if (!wt->m || !sd->phi) {
-        *om = sqrt(kc / mw);
-        *hmax = fmin(*hmax, BL_WT_STAB / *om);
-        return;
-    }
+    double hcap = rate > 0 ? BL_WT_STAB_CREEP / rate : INFINITY;
+    *om = sqrt(kc / mw);                  /* the rigid rail */
+    *hmax = fmin(hcap, BL_WT_STAB / *om);
+    if (!wt->m || !sd->phi) return;
     const double *w2 = s->bodies[wt->track].ffr->omega2;
+    const bl_rail *r = sd->rail;
     double *g = wt->Qm;
-    memset(g, 0, (size_t)wt->m * sizeof(double));
-    if (bl_wt_rail_modal(wt, sd, c->x, c->s_r, c->n, ZERO3, g)) return;
-    /* the highest fixed point of omega = sqrt(k_eff(omega) (1/m_w + 1/m_r(omega))), from
-     * above (all modes as mass): the map is monotone, so the iteration decreases to it */
-    double o = 0;
-    for (int j = 0; j < wt->m; j++) o += g[j] * g[j];
-    o = sqrt(kc * (1.0 / mw + o));
-    for (int it = 0; it < 200; it++) {
-        double inv_mr = 0, cqs = 0;
-        for (int j = 0; j < wt->m; j++) {
-            double g2 = g[j] * g[j];
-            if (w2[j] < o * o) inv_mr += g2;
-            else cqs += g2 / w2[j];
-        }
-        double on = sqrt(1.0 / (1.0 / kc + cqs) * (1.0 / mw + inv_mr));
-        if (!(on < o * (1 - 1e-12))) break;
-        o = on;
+    for (int j = -1; j < 2 * sd->nfe - 1; j++) {
+        int i = sd->off + j / 2;
+        double x = j < 0 ? c->x : (j % 2 ? 0.5 * (r->x[i] + r->x[i + 1]) : r->x[i]);
+        memset(g, 0, (size_t)wt->m * sizeof(double));
+        if (bl_wt_rail_modal(wt, sd, x, c->s_r, c->n, ZERO3, g)) continue;
+        double o, h;
+        point_dt(g, w2, wt->m, kc, mw, hcap, &o, &h);
+        *om = fmax(*om, o), *hmax = fmin(*hmax, h);
     }
-    *om = o;
-    double h = fmin(*hmax, BL_WT_STAB / o);
-    while (stiff_gain(g, w2, wt->m, kc, h) > BL_WT_GAIN && h > 1e-9) h /= 1.1;
-    *hmax = h;
 }
 
 int bl_wheeltrack_dt(bl_wheeltrack *wt, bl_mbs *s, double *dt_rec, double *dt_max,
