@@ -318,7 +318,7 @@ static int l_simulation(lua_State *L)
     const char **pnames = NULL;
     int pfirst = nb.n;
     int np = collect_probes(L, &nb, model->nnodes, &pnames);
-    int pnames_idx = lua_gettop(L);
+    /* the names table collect_probes left on the stack keeps the pnames strings alive */
     if (nb.n == 0) luaL_error(L, "%s: nothing to run: give loads, wheelsets or probes", FN);
     if (direct) return direct_new(L, model, &nb, lds, lfirst, nl, pnames, pfirst, np);
     /* the adapter: rows of all these nodes in one pass */
@@ -339,7 +339,6 @@ static int l_simulation(lua_State *L)
     }
     for (int i = 0; i < np; i++)
         if (bl_sim_add_probe(u->s, pnames[i], pfirst + i) < 0) return bl_lua_fail(L, FN);
-    (void)pnames_idx;
     if (bl_lua_sim_wheelsets(L, u, rails)) return bl_lua_fail(L, FN);
     bl_sim_opts o;
     run_opts(L, u, bl_sim_lead_speed(u->s), &o);
