@@ -11,7 +11,9 @@
  *  3. energy balance: kinetic + strain (incl. the wheelset's motion, suspension and Hertz
  *     energy) + dissipated = work of the vertical load and of the moving suspension frame, to
  *     1e-3 of the energy that moves (work + dissipation + kinetic exchange);
- *  4. a wheelset standing on the track stays in its static state (no drop transient).
+ *  4. a wheelset standing on the track stays in its static state (no drop transient);
+ *  5. the recorded pitch is the unwrapped rolling rotation (V T / r); a wheelset off the rails
+ *     and bad rail slots are clear errors.
  */
 #include <math.h>
 #include <stdio.h>
@@ -146,6 +148,39 @@ int main(void)
     ASSERT_TRUE(nlo > 0.85 * W && nhi < 1.15 * W);   /* the discrete supports modulate N */
     ASSERT_NEAR(umin, ust, 0.05);
     ASSERT_TRUE(bmax <= 1e-3 * wk);
+    /* the recorded pitch is the rolling rotation, unwrapped: V T / r over 0.15 s (9.8 rad) */
+    int cp = bl_hist_find(h, "wheelsets.1.pitch");
+    double turn = h->col[cp][h->nrow - 1] - h->col[cp][0];
+    double rr = bl_wheeltrack_result(wt, BL_WT_RIGHT)->rolling_radius;
+    printf("pitch: %.5f rad turned, V T / r = %.5f rad\n", turn, 30 * 0.15 / rr);
+    ASSERT_NEAR(turn, 30 * 0.15 / rr, 2e-3);
+    bl_sim_free(&s);
+
+    /* a wheelset off the rails: the run does not start, the message says which wheel */
+    int nodes[2 * NN];
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i < NN; i++) nodes[k * NN + i] = t.node[k][i];
+    bl_modes_rows *rows = NULL;
+    ASSERT_EQ_INT(bl_modes_rows_extract(ctx, t.md, t.dm, t.m->x, nodes, 2 * NN, 0, &rows), 0);
+    ASSERT_EQ_INT(bl_sim_new(ctx, rows, &s), 0);
+    bl_wheeltrack_sim_opts o;
+    bl_wheeltrack_sim_defaults(&o);
+    o.ws.x0 = 2.0, o.y0 = 0.3, o.wt.wheel = wp, o.wt.rail = rp;
+    o.rail_first[0] = 0, o.rail_n[0] = NN, o.rail_first[1] = NN, o.rail_n[1] = NN;
+    ASSERT_EQ_INT(bl_wheeltrack_sim_add(s, 1, &o, NULL), 0);
+    ASSERT_EQ_INT(bl_sim_init(s, &so), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "wheel is off the rails at x = 2 m, y = 0.3 m");
+    printf("off the rails: %s\n", bl_ctx_message(ctx));
+    bl_ctx_clear(ctx);
+    bl_sim_free(&s);
+    /* rail slots that are not a rail */
+    rows = NULL;
+    bl_modes_rows_extract(ctx, t.md, t.dm, t.m->x, nodes, 2 * NN, 0, &rows);
+    bl_sim_new(ctx, rows, &s);
+    o.y0 = 0, o.rail_n[1] = 1;
+    ASSERT_EQ_INT(bl_wheeltrack_sim_add(s, 2, &o, NULL), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "wheelsets[2]: the left rail needs at least 2");
+    bl_ctx_clear(ctx);
     bl_sim_free(&s);
 
     free_track(ctx, &t);
