@@ -1,0 +1,115 @@
+-- wheelset_run.lua: the README's main job -- a coupled run.  The dissertation's
+-- verification track (Table I) with the suspended wheelset of Table II (1568 kg + 100 kN axle
+-- load) running at 30 m/s from the rigid rail onto the flexible track and off again: modes
+-- with static corrections at the rail nodes, the wheelset/track coupling through wheel/rail
+-- contact on both rails (ECFA search, Hertz normal force, Shen-Hedrick-Elkins creep), the
+-- run starting in static equilibrium.  Writes the histories (CSV), plots of the rail
+-- deflection and the contact forces against the wheel position, and a picture of the
+-- deformed track under the wheel.  BALLAST_SMALL=1 runs a coarse, fast version.
+--   ballast examples/wheelset_run.lua [outdir]
+local ballast = require "ballast"
+local track = require "ballast.track"
+
+local small = os.getenv("BALLAST_SMALL") == "1"
+local out = (arg and arg[1]) or "."
+os.execute("mkdir -p '" .. out .. "'")
+local speed, axle_load = 30, 100e3
+
+local model, layout = track.ballasted(small and { resolution = 0.5, sleepers = 5 } or {})
+print(model)
+local rails = {}
+for _, side in ipairs{ "right", "left" } do
+  for _, n in ipairs(layout.rails[side].nodes) do rails[#rails + 1] = n end
+end
+-- eigenmodes + static corrections at the rail nodes: the soil modes alone miss most of the
+-- rail's local flexibility (Model:modal's truncation check prints what is captured)
+local modes = model:modal{ count = small and 20 or 300, enrich = { nodes = rails, dofs = { "uz" } } }
+print(modes)
+
+-- probes on the right rail: above the middle sleeper and mid-span before it
+local mid = (#layout.sleeper_x + 1) // 2
+local xs, xspan = layout.sleeper_x[mid], (layout.sleeper_x[mid - 1] + layout.sleeper_x[mid]) / 2
+local function rail_node_at(x)
+  local best, bd = nil, math.huge
+  for k, n in ipairs(layout.rails.right.nodes) do
+    local d = math.abs(layout.rails.right.x[k] - x)
+    if d < bd then best, bd = n, d end
+  end
+  return best
+end
+local probes = { sleeper = { node = rail_node_at(xs) }, span = { node = rail_node_at(xspan) } }
+
+local x0 = -1.0                                   -- 1 m before the flexible track, on the rigid rail
+local sim = ballast.simulation{
+  model = model, modes = modes, layout = layout,
+  wheelsets = { { x0 = x0, speed = speed, axle_load = axle_load } },   -- Table II preset
+  probes = probes, distance = layout.length + 2, every = 2e-4 }
+
+-- run until the axle is above the middle sleeper, take a picture, run to the end
+local t_mid = (xs - x0) / speed
+sim:run(t_mid)
+local st = sim:state()
+local u = modes:displacements(st.q)
+local h = sim:run()
+local ws = h.wheelsets[1]
+
+local written = {}
+local function wrote(path, what) written[#written + 1] = string.format("  %-36s %s", path, what) end
+h:write_csv(out .. "/wheelset_run.csv")
+wrote(out .. "/wheelset_run.csv", "every history, units in the header")
+
+-- the static FE check: the same wheel loads, standing above the middle sleeper
+local W = 1568 * 9.81 + axle_load
+local a = track.probe.rail_above_sleeper(model, mid, "right")
+local b = track.probe.rail_above_sleeper(model, mid, "left")
+model:load{ nodes = { a, b }, force = { 0, 0, -W / 2 } }
+local r = model:solve_static()
+local _, _, w_static = r:u(probes.sleeper.node)
+
+local n = #h.t
+local pk, pk_at = 0, 1
+for i = 1, n do if h.probes.sleeper.uz[i] < pk then pk, pk_at = h.probes.sleeper.uz[i], i end end
+local Nmax, Nmin = -math.huge, math.huge
+for i = 1, n do
+  for _, side in ipairs{ "right", "left" } do
+    local v = ws.contact[side].N[i]
+    if ws.x[i] >= 0 and ws.x[i] <= layout.length then
+      Nmax, Nmin = math.max(Nmax, v), math.min(Nmin, v)
+    end
+  end
+end
+print(string.format("static wheel load %.1f kN; at the start N right/left = %.1f / %.1f kN",
+                    W / 2e3, ws.contact.right.N[1] / 1e3, ws.contact.left.N[1] / 1e3))
+print(string.format("rail above sleeper %d: peak %.3f mm at x = %.2f m (FE static solve, same loads: %.3f mm)",
+                    mid, -pk * 1e3, ws.x[pk_at], -w_static * 1e3))
+print(string.format("contact force on the flexible track: %.1f .. %.1f kN", Nmin / 1e3, Nmax / 1e3))
+
+-- plots against the wheel position
+local px, us, up, nr, nl = {}, {}, {}, {}, {}
+for i = 1, n do
+  px[i] = ws.x[i]
+  us[i], up[i] = h.probes.sleeper.uz[i] * 1e3, h.probes.span.uz[i] * 1e3
+  nr[i], nl[i] = ws.contact.right.N[i] / 1e3, ws.contact.left.N[i] / 1e3
+end
+local size = small and { 600, 375 } or { 1200, 750 }
+ballast.plot{ series = { { x = px, y = us, label = string.format("above sleeper %d (x = %.2f m)", mid, xs) },
+                         { x = px, y = up, label = string.format("mid-span (x = %.2f m)", xspan) },
+                         { x = { px[1], px[n] }, y = { w_static * 1e3, w_static * 1e3 }, dashed = true,
+                           label = "FE static solve, wheel above the sleeper" } },
+              xlabel = "wheel position x [m]", ylabel = "right rail uz [mm]", legend = "lower right",
+              title = string.format("Table II wheelset at %g m/s over the verification track", speed),
+              size = size, out = out .. "/wheelset_run_rail.png" }
+wrote(out .. "/wheelset_run_rail.png", "rail deflection vs wheel position")
+ballast.plot{ series = { { x = px, y = nr, label = "right wheel" }, { x = px, y = nl, label = "left wheel" },
+                         { x = { px[1], px[n] }, y = { W / 2e3, W / 2e3 }, dashed = true, label = "static wheel load" } },
+              xlabel = "wheel position x [m]", ylabel = "normal contact force N [kN]", legend = "lower right",
+              title = "wheel/rail normal forces (flexible track from x = 0 to " .. layout.length .. " m)",
+              size = size, out = out .. "/wheelset_run_contact.png" }
+wrote(out .. "/wheelset_run_contact.png", "contact forces vs wheel position")
+ballast.render{ model = model, deform = u, scale = 300, field = "uz", field_scale = 1000, units = "mm",
+                outlines = true, size = small and { 480, 270 } or { 1600, 900 },
+                title = string.format("wheelset above sleeper %d at t = %.3f s", mid, st.t),
+                out = out .. "/wheelset_run_track.png" }
+wrote(out .. "/wheelset_run_track.png", "deformed track under the wheel, uz [mm], x300")
+print("written:")
+for _, l in ipairs(written) do print(l) end
