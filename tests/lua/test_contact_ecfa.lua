@@ -105,6 +105,27 @@ T.raises(function() c.wheel_rail{ rail = rail, wheel = cone, position = { 50, Yw
 T.raises(function() rail:set_state{ q = { 1, 2, 3 } } end, "must have 246 entries")
 T.raises(function() c.wheel_rail{ rail = rail, wheel = cone, speed = 1 } end,
          "unknown parameter 'speed'")
+-- docs/api/contact.md's wheel_rail example: S1002 on UIC60, right rail, a tread contact of
+-- about 117 kN in total (the old example's rail at Y0 = +0.7534 put the flange in: 3 MN,
+-- now refused by max_force)
+do
+  local wp = c.profile(dir .. "MBench_S1002_v3.prw")
+  local rp = c.profile(dir .. "MBench_UIC60_v3.prr")
+  local xd = {}
+  for i = 0, 40 do xd[#xd + 1] = 0.1 * i end
+  local rd = c.rail{ profile = rp, x = xd, side = "right", Y0 = -0.7605 }
+  local r = c.wheel_rail{ rail = rd, wheel = wp, position = { 2.0, -0.75, 0.45975 },
+                          velocity = { 30, 0, 0 }, omega = { 0, 30 / 0.46, 0 } }
+  local sum = 0
+  for _, ct in ipairs(r.contacts) do sum = sum + ct.N end
+  T.eq(r.status, "contact", "docs example: contact")
+  T.check(sum > 1e5 and sum < 1.3e5, "docs example: ~117 kN in total: " .. sum)
+  T.check(math.abs(r.contacts[1].angle) < math.rad(3), "docs example: a tread contact (small angle)")
+  local old = c.rail{ profile = rp, x = xd, side = "left", Y0 = 0.7534 }
+  T.raises(function() c.wheel_rail{ rail = old, wheel = wp, position = { 2.0, 0.75, 0.46 } } end,
+           "N = 3%.0%de%+06 N exceeds max_force", "the old example's flange contact is refused")
+end
+
 -- a nearly conformal pair (cylindrical wheel on a 2 km crown) is flagged, not silently
 -- clamped: B = 1/(2 R) = 2.5e-4 1/m < 1e-3 1/m
 do
