@@ -297,6 +297,11 @@ static int l_simulation(lua_State *L)
     nb.keep = lua_gettop(L);
     int rails[2][2];
     collect_rails(L, &nb, model->nnodes, rails);
+    int nws = lua_getfield(L, 1, "wheelsets") == LUA_TTABLE ? (int)luaL_len(L, -1) : 0;
+    lua_pop(L, 1);
+    if (nws && (rails[0][1] < 2 || rails[1][1] < 2))
+        luaL_error(L, "%s: wheelsets need both rails: give layout (from ballast.track / "
+                   "ballast.bridge) or rails = { right = {...}, left = {...} }", FN);
     /* loads */
     int nl = 0;
     bl_sim_load *lds = NULL;
@@ -425,8 +430,16 @@ static int m_run(lua_State *L)
     if (!(t_end >= 0)) luaL_error(L, "Simulation:run: no end time: give t_end or distance to "
                                   "ballast.simulation, or sim:run(t_end)");
     int st = u->s ? bl_sim_run(u->s, t_end) : bl_direct_run(u->d, &u->o, t_end);
-    if (st && st != BL_EINTR) return bl_lua_fail(L, "Simulation:run");
+    if (st && st != BL_EINTR) {
+        /* a derailment stops the run: the events printed first, then the error */
+        char msg[512];
+        snprintf(msg, sizeof msg, "%s", bl_ctx_message(bl_lua_ctx(L)));
+        push_history(L, 1);
+        bl_lua_sim_events(L, u, -1);
+        return luaL_error(L, "Simulation:run: %s", msg);
+    }
     push_history(L, 1);
+    bl_lua_sim_events(L, u, -1);
     if (st == BL_EINTR) {
         fprintf(stderr, "ballast.simulation: %s at t = %.6g s; history kept\n",
                 bl_ctx_message(bl_lua_ctx(L)), u->s ? bl_sim_time(u->s) : bl_direct_time(u->d));
@@ -462,8 +475,9 @@ static int m_time(lua_State *L)
 
 static int m_history(lua_State *L)
 {
-    checksim(L, 1);
+    lsim *u = checksim(L, 1);
     push_history(L, 1);
+    bl_lua_sim_events(L, u, -1);
     return 1;
 }
 

@@ -5,6 +5,7 @@
  * creep).  Default profiles: S1002 on UIC60 canted 1:40, the shipped MBench files.  Profiles
  * are kept alive in the Simulation's user value (the element borrows them).
  */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -114,6 +115,8 @@ int bl_lua_sim_wheelsets(lua_State *L, lsim *u, int rails[2][2])
     /* keep-alive table for the profiles in the Simulation's user value */
     lua_newtable(L);
     int keep = lua_gettop(L);
+    if (n > BL_LSIM_MAXWS)
+        luaL_error(L, "ballast.simulation: at most %d wheelsets, got %d", BL_LSIM_MAXWS, n);
     for (int k = 1; k <= n; k++) {
         if (lua_geti(L, wl, k) != LUA_TTABLE)
             luaL_error(L, "ballast.simulation: wheelsets[%d] must be a table", k);
@@ -122,9 +125,44 @@ int bl_lua_sim_wheelsets(lua_State *L, lsim *u, int rails[2][2])
         lua_pop(L, 1);
         for (int s = 0; s < 2; s++) o.rail_first[s] = rails[s][0], o.rail_n[s] = rails[s][1];
         o.x_min = xmin, o.x_max = xmax;
-        if (bl_wheeltrack_sim_add(u->s, k, &o, NULL)) return bl_lua_ctx(L)->status;
+        if (bl_wheeltrack_sim_add(u->s, k, &o, &u->wt[u->nwt])) return bl_lua_ctx(L)->status;
+        u->nwt++;
     }
     lua_setiuservalue(L, ui, 1);
     lua_pop(L, 1);
     return 0;
+}
+
+void bl_lua_sim_events(lua_State *L, lsim *u, int h)
+{
+    h = lua_absindex(L, h);
+    if (!u->nwt) return;
+    if (lua_getfield(L, h, "wheelsets") != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_newtable(L);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, h, "wheelsets");
+    }
+    for (int k = 0; k < u->nwt; k++) {
+        int n = 0;
+        const bl_wheeltrack_event *ev = bl_wheeltrack_events(u->wt[k], &n);
+        if (lua_geti(L, -1, k + 1) != LUA_TTABLE) {
+            lua_pop(L, 1);
+            lua_newtable(L);
+            lua_pushvalue(L, -1);
+            lua_seti(L, -3, k + 1);
+        }
+        lua_createtable(L, n, 0);
+        for (int i = 0; i < n; i++) {
+            char buf[256];
+            bl_wheeltrack_event_text(u->wt[k], &ev[i], buf, sizeof buf);
+            if (i >= u->nreported[k]) fprintf(stderr, "ballast.simulation: %s\n", buf);
+            lua_pushstring(L, buf);
+            lua_rawseti(L, -2, i + 1);
+        }
+        u->nreported[k] = n;
+        lua_setfield(L, -2, "events");
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
 }

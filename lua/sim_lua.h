@@ -13,7 +13,16 @@ typedef struct lsim {
     struct bl_direct *d;     /* method = "direct" */
     bl_sim_opts o;           /* direct: dt, every, quiet */
     double t_end;            /* from t_end or distance (< 0: none) */
+#define BL_LSIM_MAXWS 64
+    struct bl_wheeltrack *wt[BL_LSIM_MAXWS];  /* the wheelsets' elements (owned by the run) */
+    int nwt;
+    int nreported[BL_LSIM_MAXWS];             /* contact events already printed */
 } lsim;
+
+/* After a run: print the new contact events of every wheelset to stderr ("wheelset 'W':
+ * right wheel lost contact at t = .. s, x = .. m") and put all of them, as text, in
+ * h.wheelsets[k].events of the history table at index h. */
+void bl_lua_sim_events(lua_State *L, lsim *u, int h);
 
 /* growing list of model node indices (0-based) in Lua-owned blocks kept in table `keep` */
 typedef struct lsim_nodes {
