@@ -497,6 +497,8 @@ static int m_state(lua_State *L)
     lua_newtable(L);
     lua_pushnumber(L, bl_sim_time(s));
     lua_setfield(L, -2, "t");
+    lua_pushnumber(L, bl_sim_step_size(s));
+    lua_setfield(L, -2, "dt");
     push_vec(L, q, n);
     lua_setfield(L, -2, "q");
     push_vec(L, qd, n);
@@ -531,8 +533,11 @@ static int sim_tostring(lua_State *L)
         return 1;
     }
     const bl_modes_rows *r = bl_sim_rows(u->s);
-    lua_pushfstring(L, "Simulation: t = %f s, %d track nodes x %d modal columns (%d static "
-                    "corrections)", bl_sim_time(u->s), r->nnodes, r->ncols, r->nenrich);
+    char buf[256];
+    snprintf(buf, sizeof buf, "Simulation: t = %.6g s, dt = %.3g s, %d track nodes x %d modal "
+             "columns (%d static corrections)", bl_sim_time(u->s), bl_sim_step_size(u->s),
+             r->nnodes, r->ncols, r->nenrich);
+    lua_pushstring(L, buf);
     return 1;
 }
 

@@ -72,6 +72,7 @@ int bl_sim_track_body(const bl_sim *s) { return s->tb; }
 const bl_modes_rows *bl_sim_rows(const bl_sim *s) { return s->rows; }
 const bl_hist *bl_sim_history(const bl_sim *s) { return s->hist; }
 double bl_sim_time(const bl_sim *s) { return s->mbs->t; }
+double bl_sim_step_size(const bl_sim *s) { return s->ready ? s->o.dt : 0; }
 double bl_sim_lead_speed(const bl_sim *s) { return s->lead_speed; }
 void bl_sim_set_lead_speed(bl_sim *s, double v)
 {

@@ -110,6 +110,8 @@ int bl_sim_init(bl_sim *s, const bl_sim_opts *o);
  * with what sets each (why, why_max may be NULL). */
 void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why,
                const char **why_max);
+/* The step in use [s] (after bl_sim_init; 0 before). */
+double bl_sim_step_size(const bl_sim *s);
 /* Advance n steps (samples the history on its grid). */
 int bl_sim_step(bl_sim *s, int n);
 /* Advance to t_end [s] with a progress bar (simulated time and distance); BL_EINTR on
