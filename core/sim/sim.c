@@ -288,7 +288,8 @@ static void energy_now(bl_sim *s, double *kin, double *strain, double *pw, doubl
         if (s->el[i].energy) {
             double st = 0, w = 0, d = 0;
             s->el[i].energy(s->el[i].self, s, &st, &w, &d);
-            V += st, W += w, D += d;
+            double k = s->el[i].kinetic ? s->el[i].kinetic(s->el[i].self, s) : 0;
+            T += k, V += st - k, W += w, D += d;
         }
     *kin = T, *strain = V;
     if (pw) *pw = W;

@@ -65,6 +65,8 @@ typedef struct bl_sim_element {
      * energy it stores [J], at the current state (may be NULL) */
     void (*energy)(void *self, bl_sim *sim, double *stored, double *work_rate,
                    double *diss_rate);
+    /* the kinetic part of `stored` [J] (may be NULL): reported as kinetic, not strain */
+    double (*kinetic)(void *self, bl_sim *sim);
     void (*destroy)(void *self);
 } bl_sim_element;
 

@@ -132,6 +132,19 @@ static int h_update(void *self, bl_sim *sim)
     return bl_wheeltrack_update(w->wt, w->mbs);
 }
 
+/* the wheelset's kinetic energy (translation + rotation), the kinetic part of h_energy's
+ * stored energy (the run reports it as kinetic) */
+static double h_kinetic(void *self, bl_sim *sim)
+{
+    (void)sim;
+    wt_sim *w = self;
+    double R[3], A[9], Rd[3], om[3], wb[3];
+    bl_mbs_body_state(w->mbs, w->body, R, A, Rd, om);
+    bl_mat3t_vec(A, om, wb);
+    return 0.5 * w->ws.mass * bl_dot3(Rd, Rd) +
+           0.5 * (w->ws.Ixx * wb[0] * wb[0] + w->ws.Iyy * wb[1] * wb[1] + w->ws.Izz * wb[2] * wb[2]);
+}
+
 static void h_energy(void *self, bl_sim *sim, double *stored, double *work_rate,
                      double *diss_rate)
 {
@@ -232,7 +245,7 @@ int bl_wheeltrack_sim_add(bl_sim *sim, int k, const bl_wheeltrack_sim_opts *o,
     }
     bl_sim_element el = {.name = w->name, .self = w, .statics = h_statics, .columns = h_columns,
                          .record = h_record, .update = h_update, .dt = h_dt,
-                         .energy = h_energy, .destroy = h_destroy};
+                         .energy = h_energy, .kinetic = h_kinetic, .destroy = h_destroy};
     int idx = bl_sim_add_element(sim, &el);
     if (idx < 0) {
         h_destroy(w);
