@@ -26,6 +26,7 @@ void bl_modes_rows_free(bl_ctx *ctx, bl_modes_rows **pr)
     bl_free(ctx, r->phi);
     bl_free(ctx, r->omega);
     bl_free(ctx, r->zeta);
+    bl_free(ctx, r->mass);
     bl_free(ctx, r);
     *pr = NULL;
 }
@@ -116,6 +117,26 @@ int bl_modes_rows_extract(bl_ctx *ctx, const bl_modes *modes, const bl_dofmap *d
     return 0;
 }
 
+/* lumped nodal masses: each element's mass (bl_model_element_mass) shared equally by its
+ * nodes, then picked for the selected nodes */
+static int lumped_masses(bl_ctx *ctx, const bl_model *m, bl_modes_rows *r)
+{
+    double *all = bl_calloc(ctx, (size_t)m->nnodes + 1, sizeof(double));
+    r->mass = bl_calloc(ctx, (size_t)r->nnodes + 1, sizeof(double));
+    if (!all || !r->mass) {
+        bl_free(ctx, all);
+        return BL_ENOMEM;
+    }
+    for (int e = 0; e < m->nel; e++) {
+        const bl_element *el = &m->el[e];
+        double me = bl_model_element_mass(m, e);
+        for (int i = 0; i < el->nn && me > 0; i++) all[el->n[i]] += me / el->nn;
+    }
+    for (int i = 0; i < r->nnodes; i++) r->mass[i] = all[r->node[i]];
+    bl_free(ctx, all);
+    return 0;
+}
+
 int bl_modes_rows_from_model(bl_ctx *ctx, const bl_modes *modes, const bl_model *model,
                              const int *nodes, int nn, int ncols, bl_modes_rows **out)
 {
@@ -132,5 +153,7 @@ int bl_modes_rows_from_model(bl_ctx *ctx, const bl_modes *modes, const bl_model 
     int st = bl_dof_number(ctx, model, &dm);
     if (!st) st = bl_modes_rows_extract(ctx, modes, dm, model->x, nodes, nn, ncols, out);
     bl_dof_free(ctx, &dm);
+    if (!st) st = lumped_masses(ctx, model, *out);
+    if (st) bl_modes_rows_free(ctx, out);
     return st;
 }

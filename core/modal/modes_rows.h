@@ -31,6 +31,9 @@ typedef struct bl_modes_rows {
     double *phi;           /* [6*nnodes*ncols] row-major, see above */
     double *omega;         /* [ncols] circular frequency sqrt(max(lambda, 0)) [rad/s] */
     double *zeta;          /* [ncols] modal damping ratio [-] */
+    double *mass;          /* [nnodes] lumped mass at each node [kg] (each element's mass
+                              shared equally by its nodes, point masses at theirs), for the mass
+                              points of an FFR body; NULL from bl_modes_rows_extract */
 } bl_modes_rows;
 
 /* Extract the rows of `modes` for the model nodes nodes[0..nn-1] (0-based), their coordinates
@@ -46,7 +49,8 @@ int bl_modes_rows_extract(bl_ctx *ctx, const bl_modes *modes, const bl_dofmap *d
 
 /* The same from the model itself: numbers its DOF (bl_dof_number) and first checks that the
  * basis was computed for this model (modes->fingerprint against bl_modal_fingerprint, when the
- * basis carries one): BL_ESTATE "modes of another model (fingerprint A, this model B)". */
+ * basis carries one): BL_ESTATE "modes of another model (fingerprint A, this model B)".  Also
+ * fills `mass` (one pass over the elements). */
 int bl_modes_rows_from_model(bl_ctx *ctx, const bl_modes *modes, const bl_model *model,
                              const int *nodes, int nn, int ncols, bl_modes_rows **out);
 

@@ -9,7 +9,8 @@
  * q_j from rest, solved exactly (particular + homogeneous part); 200 terms.  Speed
  * parameters alpha = v / v_cr = 0.1 and 0.5 (v_cr = w_1 L / pi), undamped and 5 % damping,
  * deflection at mid-span and at L/4 within 1 % of its peak over the crossing.
- * Also the energy balance of the same runs: work of the force = kinetic + strain +
+ * Also: the FE-side adapter's lumped node masses add up to the beam's mass; the energy
+ * balance of the same runs: work of the force = kinetic + strain +
  * dissipated (the energy is conserved when undamped), to 1e-3 of the work.
  */
 #include "test_sim_beam.h"
@@ -97,6 +98,17 @@ int main(void)
     sbeam b;
     ASSERT_EQ_INT(sbeam_build(&b, 20.0, 0.3, 40, 24, 0, 0), 0);
     if (!b.md) return BL_TEST_END();
+    /* the adapter's lumped masses: the beam's mass shared by its nodes (each element's half) */
+    bl_modes_rows *r = NULL;
+    ASSERT_EQ_INT(bl_modes_rows_from_model(b.ctx, b.md, b.m, b.nodes, b.nn, 0, &r), 0);
+    if (r) {
+        double msum = 0;
+        for (int i = 0; i < r->nnodes; i++) msum += r->mass[i];
+        ASSERT_NEAR(msum, b.mu * b.L, 1e-12);
+        ASSERT_NEAR(r->mass[1], b.mu * b.L / (b.nn - 1), 1e-12);
+        ASSERT_NEAR(r->mass[0], 0.5 * b.mu * b.L / (b.nn - 1), 1e-12);
+        bl_modes_rows_free(b.ctx, &r);
+    }
     run_case(&b, 0.1, 0.0);
     run_case(&b, 0.5, 0.0);
     run_case(&b, 0.1, 0.05);
