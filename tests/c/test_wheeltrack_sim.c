@@ -109,6 +109,9 @@ int main(void)
     if (st) fprintf(stderr, "%s\n", bl_ctx_message(ctx));
     ASSERT_EQ_INT(st, 0);
     bl_sim_dt(s, &rec, &mx, &why, NULL);
+    char whybuf[160];
+    snprintf(whybuf, sizeof whybuf, "%s", why);   /* the run owns the string */
+    why = whybuf;
     /* at the recommended dt the balance closes to 1.3e-3 (ABM4 error, ~h^4.6), at dt/2 to
      * 3e-4 (the rest: K_H varying with the contact position, trapezoidal D and W) */
     bl_sim_free(&s);
