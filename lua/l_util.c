@@ -2,6 +2,8 @@
  * l_util.c -- binding helpers shared by every l_*.c (see bl_lua.h) and the utility part
  * of the `ballast` table: checkopts, options, stats, memory, progress objects.
  */
+#include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -224,6 +226,95 @@ int bl_lua_checkenum(lua_State *L, int idx, const char *fn, const char *what,
                       lua_tostring(L, -1));
 }
 
+/* ---- numbers from Lua arrays ---------------------------------------------------------- */
+
+static void check_numbers(lua_State *L, int idx, const char *fn, const char *what, int n,
+                          double *out)
+{
+    for (int i = 0; i < n; i++) {
+        lua_geti(L, idx, i + 1);
+        int ok;
+        double v = lua_tonumberx(L, -1, &ok);
+        if (!ok || !isfinite(v))
+            luaL_error(L, "%s: %s[%d] must be a finite number, got %s", fn, what, i + 1,
+                       ok ? lua_tostring(L, -1) : luaL_typename(L, -1));
+        out[i] = v;
+        lua_pop(L, 1);
+    }
+}
+
+void bl_lua_checkvec(lua_State *L, int idx, const char *fn, const char *what, int n,
+                     double *out)
+{
+    idx = lua_absindex(L, idx);
+    if (!lua_istable(L, idx))
+        luaL_error(L, "%s: %s must be a table of %d numbers, got %s", fn, what, n,
+                   luaL_typename(L, idx));
+    lua_Integer len = luaL_len(L, idx);
+    if (len != n) luaL_error(L, "%s: %s must have %d entries, got %d", fn, what, n, (int)len);
+    check_numbers(L, idx, fn, what, n, out);
+}
+
+int bl_lua_vec_field(lua_State *L, int idx, const char *fn, const char *field, int n,
+                     double *out)
+{
+    if (lua_getfield(L, idx, field) == LUA_TNIL) {
+        lua_pop(L, 1);
+        return 0;
+    }
+    char what[96];
+    snprintf(what, sizeof what, "field '%s'", field);
+    bl_lua_checkvec(L, -1, fn, what, n, out);
+    lua_pop(L, 1);
+    return 1;
+}
+
+double *bl_lua_checkarray(lua_State *L, int idx, const char *fn, const char *what, int min,
+                          int *n)
+{
+    idx = lua_absindex(L, idx);
+    if (!lua_istable(L, idx))
+        luaL_error(L, "%s: %s must be a table of numbers, got %s", fn, what,
+                   luaL_typename(L, idx));
+    lua_Integer len = luaL_len(L, idx);
+    if (len < min)
+        luaL_error(L, "%s: %s must have at least %d entries, got %d", fn, what, min, (int)len);
+    if (len > INT_MAX / (lua_Integer)sizeof(double))
+        luaL_error(L, "%s: %s has too many entries (%d)", fn, what, (int)len);
+    double *v = lua_newuserdatauv(L, ((size_t)len + 1) * sizeof(double), 0);
+    check_numbers(L, idx, fn, what, (int)len, v);
+    *n = (int)len;
+    return v;
+}
+
+void bl_lua_checkmatrix(lua_State *L, int idx, const char *fn, const char *what, int rows,
+                        int cols, double *out)
+{
+    idx = lua_absindex(L, idx);
+    if (!lua_istable(L, idx))
+        luaL_error(L, "%s: %s must be a table of %d rows of %d numbers, got %s", fn, what, rows,
+                   cols, luaL_typename(L, idx));
+    lua_Integer len = luaL_len(L, idx);
+    if (len != rows)
+        luaL_error(L, "%s: %s must have %d rows, got %d", fn, what, rows, (int)len);
+    char row[128];
+    for (int r = 0; r < rows; r++) {
+        lua_geti(L, idx, r + 1);
+        snprintf(row, sizeof row, "%s[%d]", what, r + 1);
+        bl_lua_checkvec(L, -1, fn, row, cols, out + (size_t)r * (size_t)cols);
+        lua_pop(L, 1);
+    }
+}
+
+void bl_lua_pushvec(lua_State *L, const double *v, int n)
+{
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        lua_pushnumber(L, v[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+}
+
 void bl_lua_newclass(lua_State *L, const char *name, const luaL_Reg *methods,
                      const luaL_Reg *meta)
 {
@@ -365,6 +456,14 @@ static int l_progress_tostring(lua_State *L)
     return 1;
 }
 
+/* ballast.clock() -> wall-clock seconds from a monotonic clock (for timings and benchmarks;
+ * os.clock is CPU time of the process, os.time whole seconds) */
+static int l_clock(lua_State *L)
+{
+    lua_pushnumber(L, bl_time_now());
+    return 1;
+}
+
 void bl_lua_open_util(lua_State *L)
 {
     static const luaL_Reg pmethods[] = {
@@ -374,6 +473,7 @@ void bl_lua_open_util(lua_State *L)
     bl_lua_newclass(L, PROGRESS_MT, pmethods, pmeta);
     static const luaL_Reg fns[] = {{"checkopts", l_checkopts}, {"options", l_options},
                                    {"stats", l_stats},         {"memory", l_memory},
-                                   {"progress", l_progress_new}, {NULL, NULL}};
+                                   {"progress", l_progress_new}, {"clock", l_clock},
+                                   {NULL, NULL}};
     luaL_setfuncs(L, fns, 0);
 }

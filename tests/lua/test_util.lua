@@ -46,4 +46,12 @@ T.eq(pretty("s"), '"s"', "strings quoted")
 -- searcher: missing ballast module is a clear error
 T.raises(function() require "ballast.nonexistent_module" end, "no ballast script", "missing module")
 
+-- ballast.clock: a monotonic wall clock (checked against the shell's sleep)
+do
+  local t0 = ballast.clock()
+  os.execute("sleep 0.2")
+  local dt = ballast.clock() - t0
+  T.check(dt >= 0.19 and dt < 5, "ballast.clock measures a 0.2 s sleep: " .. dt)
+end
+
 T.done()
