@@ -411,11 +411,14 @@ static void push_history(lua_State *L, int simidx)
         else lua_setfield(L, -2, leaf);
         lua_pop(L, 1);
     }
-    lua_createtable(L, 0, 1);   /* metatable with write_csv bound to this run */
-    lua_createtable(L, 0, 1);
+    lua_createtable(L, 0, 1);   /* metatable with write_csv and plot bound to this run */
+    lua_createtable(L, 0, 2);
     lua_pushvalue(L, simidx);
     lua_pushcclosure(L, hist_write_csv, 1);
     lua_setfield(L, -2, "write_csv");
+    lua_pushvalue(L, simidx);
+    lua_pushcclosure(L, bl_lua_sim_hist_plot, 1);
+    lua_setfield(L, -2, "plot");
     lua_setfield(L, -2, "__index");
     lua_setmetatable(L, t);
 }

@@ -36,6 +36,9 @@ typedef struct lsim_nodes {
  * a status with the message in the context (raises itself for bad fields). */
 int bl_lua_sim_wheelsets(lua_State *L, lsim *u, int rails[2][2]);
 
+/* history:plot{} (l_sim_plot.c); upvalue 1 = the Simulation */
+int bl_lua_sim_hist_plot(lua_State *L);
+
 void bl_lua_open_sim(lua_State *L);
 
 #endif

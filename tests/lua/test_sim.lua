@@ -1,5 +1,5 @@
 -- test_sim.lua: the ballast.simulation API (issue 14): history field names and lengths,
--- h:write_csv with units in the header (atomic), :step/:time/:state, distance -> t_end, and
+-- h:write_csv with units in the header (atomic), h:plot, :step/:time/:state, distance -> t_end, and
 -- the bad-input errors that must name the field (unknown keys, a path node not in the model,
 -- a probe outside the model, modes of another model, dt too large).  Physics: a load at rest
 -- at mid-span of a simply supported beam holds the static deflection P L^3 / (48 EI) from
@@ -57,6 +57,18 @@ T.check(header:find("probes.mid.uz [m]", 1, true), "CSV header names probes.mid.
 T.check(header:find("loads.1.force [N]", 1, true), "CSV header names loads.1.force with unit")
 T.check(header:find("energy.work [J]", 1, true), "CSV header names energy.work with unit")
 T.eq(nlines, #h.t, "one CSV line per sample")
+
+-- h:plot by column names, units in the labels
+local png = T.tmp("sim_plot.png")
+local info = h:plot{ y = { "probes.mid.uz", "probes.q.uz" }, out = png, title = "two probes" }
+T.check(info and info.axes, "h:plot returns ballast.plot's info")
+local pf = io.open(png, "rb")
+T.check(pf ~= nil and #pf:read("a") > 1000, "h:plot wrote a PNG")
+if pf then pf:close() end
+T.raises(function() h:plot{ y = "probes.nope.uz", out = png } end, "no history column 'probes.nope.uz'",
+         "h:plot names a missing column")
+T.raises(function() h:plot{ y = "probes.mid.uz", scale = 1e3, out = png } end, "give 'ylabel'",
+         "h:plot with a scale needs the new unit")
 
 -- step / state, and a load standing at mid-span from the static start
 local P = 2e4
