@@ -388,14 +388,17 @@ static int statics(bl_sim *s)
         for (int i = 0; i < s->ne && !st; i++)
             if (s->el[i].statics) st = s->el[i].statics(s->el[i].self, s, q, Q);
         if (st) break;
-        double dq = 0, qq = 0;
+        double dq = 0, qq = 0, lmax = 0, qmax = 0;
+        for (int k = 0; k < n; k++)
+            lmax = fmax(lmax, r->omega[k] * r->omega[k]), qmax = fmax(qmax, fabs(Q[k]));
         for (int k = 0; k < n; k++) {
+            /* a rigid-body mode: omega^2 at round-off level of the largest (1e-12) */
             double lam = r->omega[k] * r->omega[k], qn;
-            if (lam > 0) qn = Q[k] / lam;
-            else if (fabs(Q[k]) > 1e-12) {
+            if (lam > 1e-12 * lmax) qn = Q[k] / lam;
+            else if (fabs(Q[k]) > 1e-10 * qmax) {
                 st = bl_ctx_error(s->ctx, BL_ESINGULAR, "static start: the loads act on column "
-                                  "%d of the basis, a rigid-body mode (omega = 0): the track is "
-                                  "not supported", k + 1);
+                                  "%d of the basis, a rigid-body mode (%.3g Hz): the track is "
+                                  "not supported", k + 1, r->omega[k] / (2 * M_PI));
                 break;
             } else qn = 0;
             dq = fmax(dq, fabs(qn - q[k])), qq = fmax(qq, fabs(qn));

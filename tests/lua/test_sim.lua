@@ -129,4 +129,16 @@ T.raises(sim_of{ distance = 3 }, "give 't_end' or 'distance', not both", "t_end 
 T.raises(sim_of{ method = "direct" }, "do not give 'modes'", "direct with modes")
 T.raises(function() ballast.simulation{ model = m, loads = { { path = path, mass = 10 } }, method = "direct",
                                         dt = 1e-3 } end, "constant moving forces only", "direct with a mass")
+-- an unsupported track (a beam pinned at one end only: a rigid rotation) under a load
+local fm = ballast.model()
+fm:material{ name = "steel", E = E, nu = nu, rho = 7850 }
+fm:section{ name = "sq", rectangle = { hh, hh } }
+fm:beam{ from = {0, 0, 0}, to = {L, 0, 0}, n = 10, section = "sq", material = "steel" }
+fm:fix{ nodes = fm:select{ near = {0, 0, 0} }, dof = "ux,uy,uz,rx" }
+fm:fix{ nodes = fm:select{ box = {{-1, -1, -1}, {L + 1, 1, 1}} }, dof = "uy,rz" }
+local fmodes = fm:modal{ count = 4, shift = -100, check = false }
+local fpath = {}
+for i = 0, 10 do fpath[#fpath + 1] = fm:select{ near = { L * i / 10, 0, 0 } }[1] end
+T.raises(function() ballast.simulation{ model = fm, modes = fmodes, progress = false, t_end = 0.01,
+  loads = { { path = fpath, force = {0, 0, -1e3}, x0 = 5 } } } end, "rigid%-body mode", "unsupported track")
 T.done()
