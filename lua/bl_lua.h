@@ -48,6 +48,31 @@ int bl_lua_optenum_field(lua_State *L, int idx, const char *fn, const char *fiel
 int bl_lua_checkenum(lua_State *L, int idx, const char *fn, const char *what,
                      const char *const choices[]);
 
+/* Numbers from Lua arrays: one reader for every binding, one message style.  `what` names
+ * the value in errors ("field 'at'", "the acceleration", "box[1]"), so that messages read
+ *   "fn: field 'at' must be a table of 3 numbers, got string"
+ *   "fn: field 'q' must have 246 entries, got 3"
+ *   "fn: field 'at'[2] must be a finite number, got string"
+ *   "fn: field 'nodes'[4] must be a table of 3 numbers, got number"   (matrix rows)
+ * Entries are numbers (or numeric strings, as Lua converts them); NaN and infinities are
+ * refused. */
+/* Exactly n numbers from the array at stack index idx into out. */
+void bl_lua_checkvec(lua_State *L, int idx, const char *fn, const char *what, int n,
+                     double *out);
+/* Field `field` of the table at idx read with bl_lua_checkvec: 0 if absent (out untouched),
+ * else 1. */
+int bl_lua_vec_field(lua_State *L, int idx, const char *fn, const char *field, int n,
+                     double *out);
+/* An array of any length >= min at idx: its numbers in Lua-owned scratch pushed on the
+ * stack (freed by the GC, so a later error leaks nothing); *n receives the length. */
+double *bl_lua_checkarray(lua_State *L, int idx, const char *fn, const char *what, int min,
+                          int *n);
+/* A rows x cols table of rows {{a, b, ...}, ...} at idx into out (row-major). */
+void bl_lua_checkmatrix(lua_State *L, int idx, const char *fn, const char *what, int rows,
+                        int cols, double *out);
+/* Push n numbers as a Lua array. */
+void bl_lua_pushvec(lua_State *L, const double *v, int n);
+
 /* Register a class metatable: name (e.g. "ballast.Model"), methods, __gc/__tostring in
  * `meta`.  Methods are reachable through __index: the methods table itself, or, when `meta`
  * has its own (C) __index, mt.__methods for that function to consult.  __name is set for

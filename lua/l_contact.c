@@ -112,14 +112,13 @@ static int l_creep(lua_State *L)
 {
     static const char *const keys[] = {"method", "a", "b", "N", "mu", "G", "nu", "xi", "eta",
                                        "phi", "nx", "ny", "bound", NULL};
-    static const char *const methods[] = {"linear", "johnson_vermeulen", "shen_hedrick_elkins",
-                                          "fastsim", NULL};
     static const char *const bounds[] = {"parabolic", "elliptic", NULL};
     const char *fn = "ballast.contact.creep";
     bl_lua_checkopts(L, 1, fn, keys);
     bl_creep_input in;
     bl_creep_defaults(&in);
-    int method = bl_lua_optenum_field(L, 1, fn, "method", methods, BL_CREEP_FASTSIM);
+    int method =
+        bl_lua_optenum_field(L, 1, fn, "method", bl_creep_method_names, BL_CREEP_FASTSIM);
     in.a = num(L, fn, "a", 0, 1);
     in.b = num(L, fn, "b", 0, 1);
     in.N = num(L, fn, "N", 0, 1);
@@ -345,23 +344,13 @@ static int l_profile(lua_State *L)
     if (lua_getfield(L, 1, "points") != LUA_TTABLE)
         return luaL_error(L, "%s: give a file path or points = {{y, z}, ...} [m]", fn);
     int n = (int)luaL_len(L, -1);
-    double *yz = bl_malloc(ctx, 2 * (size_t)(n > 0 ? n : 1) * sizeof(double));
-    if (!yz) return bl_lua_fail(L, fn);
-    for (int i = 0; i < n; i++) {
-        lua_geti(L, -1, i + 1);
-        lua_geti(L, -1, 1);
-        lua_geti(L, -2, 2);
-        int ok = lua_isnumber(L, -1) && lua_isnumber(L, -2);
-        yz[i] = lua_tonumber(L, -2), yz[n + i] = lua_tonumber(L, -1);
-        lua_pop(L, 3);
-        if (!ok) {
-            bl_free(ctx, yz);
-            return luaL_error(L, "%s: points[%d] must be {y, z} (numbers, m)", fn, i + 1);
-        }
-    }
-    int st = bl_profile_from_points(ctx, n, yz, yz + n, smooth, kind, name, &p);
-    bl_free(ctx, yz);
-    if (st) return bl_lua_fail(L, fn);
+    /* Lua-owned scratch: rows {y, z}, then the y and z columns */
+    double *rows = lua_newuserdatauv(L, 4 * (size_t)(n > 0 ? n : 1) * sizeof(double), 0);
+    double *yz = rows + 2 * (size_t)n;
+    bl_lua_checkmatrix(L, -2, fn, "points", n, 2, rows);
+    for (int i = 0; i < n; i++) yz[i] = rows[2 * i], yz[n + i] = rows[2 * i + 1];
+    if (bl_profile_from_points(ctx, n, yz, yz + n, smooth, kind, name, &p))
+        return bl_lua_fail(L, fn);
     push_profile(L, p);
     return 1;
 }
@@ -478,15 +467,29 @@ static void push_row(lua_State *L, const bl_geom_row *r)
 }
 
 /* Evaluate one y (at stack top if number) into a pushed row; frees g on error. */
-static int geom_row(lua_State *L, bl_geometry **g, double y, double yaw, const char *fn)
+/* Numbers of field k of the parameter table: a number, a list, or absent (then the ndef
+ * values d0 + dstep i); *type is the field's Lua type.  Lua-owned scratch left on the
+ * stack, read before any core object exists, so an error leaks nothing. */
+static double *num_or_list(lua_State *L, const char *fn, const char *k, int ndef, double d0,
+                           double dstep, int *n, int *type)
 {
-    bl_geom_row row;
-    if (bl_geometry_eval(*g, y, yaw, &row)) {
-        bl_geometry_free(g);
-        return bl_lua_fail(L, fn);
+    int t = *type = lua_getfield(L, 1, k);
+    double *v;
+    if (t == LUA_TTABLE) {
+        char what[32];
+        snprintf(what, sizeof what, "field '%s'", k);
+        v = bl_lua_checkarray(L, -1, fn, what, 0, n);
+    } else if (t == LUA_TNUMBER || t == LUA_TNIL) {
+        *n = t == LUA_TNUMBER ? 1 : ndef;
+        v = lua_newuserdatauv(L, (size_t)*n * sizeof(double) + 1, 0);
+        for (int i = 0; i < *n; i++) v[i] = t == LUA_TNUMBER ? lua_tonumber(L, -2) : d0 + dstep * i;
+    } else {
+        luaL_error(L, "%s: field '%s' must be a number or a list of numbers [m], got %s", fn, k,
+                   luaL_typename(L, -1));
+        return NULL;
     }
-    push_row(L, &row);
-    return 1;
+    lua_remove(L, -2); /* the field; the scratch stays */
+    return v;
 }
 
 static int l_geometry(lua_State *L)
@@ -498,34 +501,24 @@ static int l_geometry(lua_State *L)
     bl_geom_params p;
     geom_params(L, fn, &p);
     double yaw = num(L, fn, "yaw", 0, 0);
+    int n, t;
+    const double *y = num_or_list(L, fn, "y", 41, -0.010, 0.0005, &n, &t);
+    bl_geom_row *rows = lua_newuserdatauv(L, (size_t)n * sizeof *rows + 1, 0);
     bl_geometry *g = NULL;
     if (bl_geometry_new(bl_lua_ctx(L), &p, &g)) return bl_lua_fail(L, fn);
-    int t = lua_getfield(L, 1, "y");
+    int st = 0;
+    for (int i = 0; i < n && !st; i++) st = bl_geometry_eval(g, y[i], yaw, &rows[i]);
+    bl_geometry_free(&g); /* freed before anything is pushed */
+    if (st) return bl_lua_fail(L, fn);
     if (t == LUA_TNUMBER) {
-        geom_row(L, &g, lua_tonumber(L, -1), yaw, fn);
-    } else if (t == LUA_TTABLE || t == LUA_TNIL) {
-        int n = t == LUA_TTABLE ? (int)luaL_len(L, -1) : 41;
-        lua_createtable(L, n, 0);
-        for (int i = 0; i < n; i++) {
-            double y = -0.010 + 0.0005 * i;
-            if (t == LUA_TTABLE) {
-                lua_geti(L, -2, i + 1);
-                int ok = lua_isnumber(L, -1);
-                y = lua_tonumber(L, -1);
-                lua_pop(L, 1);
-                if (!ok) {
-                    bl_geometry_free(&g);
-                    return luaL_error(L, "%s: y[%d] must be a number [m]", fn, i + 1);
-                }
-            }
-            geom_row(L, &g, y, yaw, fn);
-            lua_rawseti(L, -2, i + 1);
-        }
-    } else {
-        bl_geometry_free(&g);
-        return luaL_error(L, "%s: y must be a number or a list of numbers [m]", fn);
+        push_row(L, &rows[0]);
+        return 1;
     }
-    bl_geometry_free(&g);
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        push_row(L, &rows[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
     return 1;
 }
 
@@ -537,34 +530,19 @@ static int l_conicity(lua_State *L)
         return luaL_error(L, "%s: use 'amplitude' (y and yaw belong to geometry)", fn);
     bl_geom_params p;
     geom_params(L, fn, &p);
+    int n, t;
+    const double *A = num_or_list(L, fn, "amplitude", 1, 0.003, 0, &n, &t);
+    double *lam = lua_newuserdatauv(L, (size_t)n * sizeof(double) + 1, 0);
     bl_geometry *g = NULL;
     if (bl_geometry_new(bl_lua_ctx(L), &p, &g)) return bl_lua_fail(L, fn);
-    int t = lua_getfield(L, 1, "amplitude");
-    int n = t == LUA_TTABLE ? (int)luaL_len(L, -1) : 1;
-    if (t != LUA_TTABLE) lua_createtable(L, 1, 0);
-    else lua_createtable(L, n, 0);
-    for (int i = 0; i < n; i++) {
-        double A = 0.003;
-        if (t == LUA_TTABLE) {
-            lua_geti(L, -2, i + 1);
-            A = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        } else if (t == LUA_TNUMBER) {
-            A = lua_tonumber(L, -2);
-        }
-        double lam;
-        if (bl_geometry_conicity(g, A, 32, &lam)) {
-            bl_geometry_free(&g);
-            return bl_lua_fail(L, fn);
-        }
-        lua_pushnumber(L, lam);
-        lua_rawseti(L, -2, i + 1);
-    }
+    int st = 0;
+    for (int i = 0; i < n && !st; i++) st = bl_geometry_conicity(g, A[i], 32, &lam[i]);
     bl_geometry_free(&g);
-    if (t != LUA_TTABLE) lua_rawgeti(L, -1, 1);
+    if (st) return bl_lua_fail(L, fn);
+    if (t == LUA_TTABLE) bl_lua_pushvec(L, lam, n);
+    else lua_pushnumber(L, lam[0]);
     return 1;
 }
-
 
 /* ---- ballast.Rail and ballast.contact.wheel_rail (3D contact element) -------------- */
 
@@ -587,20 +565,6 @@ static int rail_gc(lua_State *L)
     lrail *u = luaL_checkudata(L, 1, RAIL_T);
     bl_rail_free(&u->r);
     return 0;
-}
-
-/* Read a Lua array of exactly n numbers at the top of the stack into v. */
-static void read_array(lua_State *L, const char *fn, const char *what, int n, double *v)
-{
-    if (!lua_istable(L, -1)) luaL_error(L, "%s: %s must be an array of %d numbers", fn, what, n);
-    if ((int)luaL_len(L, -1) != n)
-        luaL_error(L, "%s: %s must have %d entries, got %d", fn, what, n, (int)luaL_len(L, -1));
-    for (int i = 0; i < n; i++) {
-        lua_geti(L, -1, i + 1);
-        if (!lua_isnumber(L, -1)) luaL_error(L, "%s: %s[%d] must be a number", fn, what, i + 1);
-        v[i] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-    }
 }
 
 /* Rail sides (docs/api/track.md, "Rail sides"): x along the track, z up, y to the LEFT of
@@ -644,23 +608,15 @@ static int l_rail(lua_State *L)
                  fn, Y0, side < 0 ? "right" : "left");
         return luaL_error(L, "%s", msg);
     }
-    lua_getfield(L, 1, "x");
-    int n = lua_istable(L, -1) ? (int)luaL_len(L, -1) : 0;
-    if (n < 2) return luaL_error(L, "%s: x must list at least 2 node positions [m]", fn);
+    if (lua_getfield(L, 1, "x") != LUA_TTABLE)
+        return luaL_error(L, "%s: field 'x' must list at least 2 node positions [m]", fn);
+    int n;
+    double *x = bl_lua_checkarray(L, -1, fn, "field 'x'", 2, &n); /* Lua-owned scratch */
     bl_ctx *ctx = bl_lua_ctx(L);
-    double *x = bl_malloc(ctx, (size_t)n * sizeof(double));
-    if (!x) return bl_lua_fail(L, fn);
-    for (int i = 0; i < n; i++) {
-        lua_geti(L, -1, i + 1);
-        x[i] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-    }
     lrail *u = lua_newuserdatauv(L, sizeof *u, 1);
     memset(u, 0, sizeof *u);
     luaL_setmetatable(L, RAIL_T);
-    int st = bl_rail_new(ctx, p, side, Y0, Z0, n, x, &u->r);
-    bl_free(ctx, x);
-    if (st) return bl_lua_fail(L, fn);
+    if (bl_rail_new(ctx, p, side, Y0, Z0, n, x, &u->r)) return bl_lua_fail(L, fn);
     lua_getfield(L, 1, "profile");          /* keep the profile alive */
     lua_setiuservalue(L, -2, 1);
     return 1;
@@ -678,10 +634,8 @@ static int rail_set_state(lua_State *L)
     double *q = lua_newuserdatauv(L, 2 * (size_t)nd * sizeof(double), 0);
     memset(q, 0, 2 * (size_t)nd * sizeof(double));
     int hasqd = 0;
-    if (lua_getfield(L, 2, "q") != LUA_TNIL) read_array(L, fn, "q", nd, q);
-    lua_pop(L, 1);
-    if (lua_getfield(L, 2, "qd") != LUA_TNIL) read_array(L, fn, "qd", nd, q + nd), hasqd = 1;
-    lua_pop(L, 1);
+    bl_lua_vec_field(L, 2, fn, "q", nd, q);
+    hasqd = bl_lua_vec_field(L, 2, fn, "qd", nd, q + nd);
     bl_rail_set_state(u->r, q, hasqd ? q + nd : NULL);
     return 0;
 }
@@ -693,24 +647,20 @@ static int rail_index(lua_State *L)
     if (!strcmp(k, "n")) lua_pushinteger(L, u->r->n);
     else if (!strcmp(k, "side")) lua_pushstring(L, u->r->side < 0 ? "right" : "left");
     else if (!strcmp(k, "Y0")) lua_pushnumber(L, u->r->Y0);
-    else if (!strcmp(k, "set_state")) lua_pushcfunction(L, rail_set_state);
-    else return luaL_error(L, "ballast.Rail has no field or method '%s'", k);
+    else {
+        luaL_getmetatable(L, RAIL_T);
+        lua_getfield(L, -1, "__methods");
+        lua_getfield(L, -1, k);
+        if (lua_isnil(L, -1))
+            return luaL_error(L, "ballast.Rail has no field or method '%s'", k);
+    }
     return 1;
 }
 
-static void vec3_field(lua_State *L, const char *fn, const char *k, double v[3])
-{
-    if (lua_getfield(L, 1, k) != LUA_TNIL) read_array(L, fn, k, 3, v);
-    lua_pop(L, 1);
-}
-
+/* t[k] = {v[0], ..., v[n-1]} for the table t at the top */
 static void push_vec(lua_State *L, const double *v, int n, const char *k)
 {
-    lua_createtable(L, n, 0);
-    for (int i = 0; i < n; i++) {
-        lua_pushnumber(L, v[i]);
-        lua_rawseti(L, -2, i + 1);
-    }
+    bl_lua_pushvec(L, v, n);
     lua_setfield(L, -2, k);
 }
 
@@ -740,8 +690,6 @@ static int l_wheel_rail(lua_State *L)
     static const char *const keys[] = {"rail", "wheel", "side", "r0", "position", "roll",
                                        "yaw", "pitch", "velocity", "omega", "E", "nu", "mu",
                                        "damping", "method", "nx", "ny", "max_force", NULL};
-    static const char *const methods[] = {"linear", "johnson_vermeulen", "shen_hedrick_elkins",
-                                          "fastsim", NULL};
     const char *fn = "ballast.contact.wheel_rail";
     bl_lua_checkopts(L, 1, fn, keys);
     lua_getfield(L, 1, "rail");
@@ -759,26 +707,24 @@ static int l_wheel_rail(lua_State *L)
     double fmax = num(L, fn, "max_force", MAX_CONTACT_FORCE, 0);
     if (!(fmax > 0)) return luaL_error(L, "%s: field 'max_force' must be > 0", fn);
     if (bl_wheel_init(ctx, &w, wp, side, num(L, fn, "r0", 0.46, 0))) return bl_lua_fail(L, fn);
-    vec3_field(L, fn, "position", w.R);
-    vec3_field(L, fn, "velocity", w.Rd);
-    vec3_field(L, fn, "omega", w.w);
+    bl_lua_vec_field(L, 1, fn, "position", 3, w.R);
+    bl_lua_vec_field(L, 1, fn, "velocity", 3, w.Rd);
+    bl_lua_vec_field(L, 1, fn, "omega", 3, w.w);
     bl_rotation_rpy(num(L, fn, "roll", 0, 0), num(L, fn, "yaw", 0, 0),
                     num(L, fn, "pitch", 0, 0), w.A);
     bl_contact_params par;
     bl_contact_params_default(&par);
     par.E = num(L, fn, "E", par.E, 0), par.nu = num(L, fn, "nu", par.nu, 0);
     par.mu = num(L, fn, "mu", par.mu, 0), par.damping = num(L, fn, "damping", 0, 0);
-    par.creep_method = bl_lua_optenum_field(L, 1, fn, "method", methods, par.creep_method);
+    par.creep_method =
+        bl_lua_optenum_field(L, 1, fn, "method", bl_creep_method_names, par.creep_method);
     par.nx = (int)bl_lua_optinteger_field(L, 1, fn, "nx", par.nx);
     par.ny = (int)bl_lua_optinteger_field(L, 1, fn, "ny", par.ny);
     int nd = 6 * u->r->n;
-    double *Q = bl_calloc(ctx, (size_t)nd, sizeof(double));
-    if (!Q) return bl_lua_fail(L, fn);
+    double *Q = lua_newuserdatauv(L, (size_t)nd * sizeof(double), 0); /* Lua-owned scratch */
+    memset(Q, 0, (size_t)nd * sizeof(double));
     bl_contact_result res;
-    if (bl_contact_eval(ctx, u->r, &w, &par, &u->st, &res, Q)) {
-        bl_free(ctx, Q);
-        return bl_lua_fail(L, fn);
-    }
+    if (bl_contact_eval(ctx, u->r, &w, &par, &u->st, &res, Q)) return bl_lua_fail(L, fn);
     for (int i = 0; i < res.ncontact; i++)
         if (res.c[i].N > fmax) {
             char msg[384];
@@ -787,7 +733,6 @@ static int l_wheel_rail(lua_State *L)
                      "= %.4f m): check the rail side (right rail at y < 0), the wheel position "
                      "(m, wheel centre at the taping line) and Z0", fn, i + 1, res.c[i].N, fmax,
                      1e3 * res.c[i].delta, res.c[i].p_r[1]);
-            bl_free(ctx, Q);
             return luaL_error(L, "%s", msg);
         }
     lua_createtable(L, 0, 6);
@@ -803,7 +748,6 @@ static int l_wheel_rail(lua_State *L)
     lua_setfield(L, -2, "contacts");
     push_vec(L, res.Fw, 6, "wheel_force");
     push_vec(L, Q, nd, "Q");
-    bl_free(ctx, Q);
     return 1;
 }
 
@@ -818,13 +762,9 @@ void bl_lua_open_contact(lua_State *L)
     static const luaL_Reg pmeta[] = {{"__index", profile_index}, {"__gc", profile_gc},
                                      {"__tostring", profile_tostring}, {NULL, NULL}};
     bl_lua_newclass(L, PROFILE_T, pmethods, pmeta);
-    if (luaL_newmetatable(L, RAIL_T)) {
-        lua_pushcfunction(L, rail_index);
-        lua_setfield(L, -2, "__index");
-        lua_pushcfunction(L, rail_gc);
-        lua_setfield(L, -2, "__gc");
-    }
-    lua_pop(L, 1);
+    static const luaL_Reg rmethods[] = {{"set_state", rail_set_state}, {NULL, NULL}};
+    static const luaL_Reg rmeta[] = {{"__index", rail_index}, {"__gc", rail_gc}, {NULL, NULL}};
+    bl_lua_newclass(L, RAIL_T, rmethods, rmeta);
     static const luaL_Reg fns[] = {{"kalker", l_kalker},
                                    {"hertz", l_hertz},
                                    {"creep", l_creep},

@@ -18,7 +18,7 @@
 #include "bl_lua.h"
 #include "l_mbs.h"
 #include "mbs.h"
-#include "progress.h"
+#include "run.h"
 
 #define SYS "ballast.System"
 
@@ -34,6 +34,7 @@ static int sys_gc(lua_State *L)
     }
     free(u->cb);
     u->cb = NULL;
+    bl_mbs_hist_free(&u->hist);
     u->ncb = 0;
     if (u->hist_ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, u->hist_ref);
     u->hist_ref = LUA_NOREF;
@@ -43,28 +44,6 @@ static int sys_gc(lua_State *L)
 static int fail(lua_State *L, const char *fn) { return bl_lua_fail(L, fn); }
 
 /* ---- parameter helpers -------------------------------------------------------------- */
-
-int bl_lua_mbs_vec_field(lua_State *L, int idx, const char *fn, const char *field, int n,
-                         double *out)
-{
-    int t = lua_getfield(L, idx, field);
-    if (t == LUA_TNIL) {
-        lua_pop(L, 1);
-        return 0;
-    }
-    if (t != LUA_TTABLE || luaL_len(L, -1) != n)
-        luaL_error(L, "%s: field '%s' must be a table of %d numbers", fn, field, n);
-    for (int i = 0; i < n; i++) {
-        lua_geti(L, -1, i + 1);
-        if (!lua_isnumber(L, -1))
-            luaL_error(L, "%s: field '%s'[%d] must be a number, got %s", fn, field, i + 1,
-                       luaL_typename(L, -1));
-        out[i] = lua_tonumber(L, -1);
-        lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-    return 1;
-}
 
 /* body reference at the top of the stack: number (0 = ground) or name */
 static int body_ref(lua_State *L, lsys *u, int idx, const char *fn, const char *field)
@@ -159,7 +138,7 @@ static int l_system(lua_State *L)
     if (lua_isnoneornil(L, 1)) lua_newtable(L);
     bl_lua_checkopts(L, 1, fn, keys);
     double g[3] = { 0, 0, 0 };
-    bl_lua_mbs_vec_field(L, 1, fn, "gravity", 3, g);
+    bl_lua_vec_field(L, 1, fn, "gravity", 3, g);
     bl_ode_opts o = { 0 };
     o.method = BL_INT_ABM, o.order = 4, o.h = 1e-3;
     read_integrator(L, 1, fn, &o);
@@ -211,65 +190,8 @@ static int m_step(lua_State *L)
     return 1;
 }
 
-/* history: columns appended row by row */
-typedef struct probe { bl_marker m; double r0[3]; } probe;
-
-static void hist_set(lua_State *L, int tbl, const char *key, lua_Integer row, double v)
-{
-    lua_getfield(L, tbl, key);
-    lua_pushnumber(L, v);
-    lua_rawseti(L, -2, row);
-    lua_pop(L, 1);
-}
-
-static void hist_new_cols(lua_State *L, int tbl, const char *const *keys)
-{
-    for (int i = 0; keys[i]; i++) {
-        lua_newtable(L);
-        lua_setfield(L, tbl, keys[i]);
-    }
-}
-
-static const char *const top_cols[] = { "t", "kinetic", "potential", "energy", "violation", NULL };
-static const char *const body_cols[] = { "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", NULL };
-static const char *const probe_cols[] = { "x", "y", "z", "ux", "uy", "uz", NULL };
-
-static void record(lua_State *L, lsys *u, int H, lua_Integer row, probe *pr, int npr)
-{
-    bl_mbs *s = u->s;
-    double K, V;
-    bl_mbs_energy(s, &K, &V);
-    hist_set(L, H, "t", row, s->t);
-    hist_set(L, H, "kinetic", row, K);
-    hist_set(L, H, "potential", row, V);
-    hist_set(L, H, "energy", row, K + V);
-    hist_set(L, H, "violation", row, bl_mbs_violation(s));
-    lua_getfield(L, H, "bodies");
-    for (int b = 1; b < s->nb; b++) {
-        double R[3], Rd[3], w[3];
-        bl_mbs_body_state(s, b, R, NULL, Rd, w);
-        double vals[9] = { R[0], R[1], R[2], Rd[0], Rd[1], Rd[2], w[0], w[1], w[2] };
-        lua_rawgeti(L, -1, b);
-        int bt = lua_gettop(L);
-        for (int k = 0; k < 9; k++) hist_set(L, bt, body_cols[k], row, vals[k]);
-        lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-    lua_getfield(L, H, "probes");
-    for (int k = 0; k < npr; k++) {
-        double r[3], rd[3];
-        bl_mbs_marker_state(s, &pr[k].m, r, rd);
-        double vals[6] = { r[0], r[1], r[2], r[0] - pr[k].r0[0], r[1] - pr[k].r0[1],
-                           r[2] - pr[k].r0[2] };
-        lua_rawgeti(L, -1, k + 1);
-        int pt = lua_gettop(L);
-        for (int c = 0; c < 6; c++) hist_set(L, pt, probe_cols[c], row, vals[c]);
-        lua_pop(L, 1);
-    }
-    lua_pop(L, 1);
-}
-
-static int read_probes(lua_State *L, lsys *u, const char *fn, probe **out)
+/* probes = {{body=, node= or at=}, ...}: markers in Lua-owned scratch left on the stack */
+static int read_probes(lua_State *L, lsys *u, const char *fn, bl_marker **out)
 {
     *out = NULL;
     if (lua_getfield(L, 2, "probes") != LUA_TTABLE) {
@@ -277,7 +199,7 @@ static int read_probes(lua_State *L, lsys *u, const char *fn, probe **out)
         return 0;
     }
     int n = (int)luaL_len(L, -1), pt = lua_gettop(L);
-    probe *pr = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *pr, 0);
+    bl_marker *pr = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *pr, 0);
     lua_insert(L, pt); /* keep alive below the probes table */
     pt++;
     for (int k = 0; k < n; k++) {
@@ -288,10 +210,9 @@ static int read_probes(lua_State *L, lsys *u, const char *fn, probe **out)
         bl_lua_checkopts(L, e, fn, pk);
         int b = bl_lua_mbs_body_field(L, u, e, fn, "body", -1);
         double at[3];
-        int ha = bl_lua_mbs_vec_field(L, e, fn, "at", 3, at);
-        bl_lua_mbs_make_marker(L, u, fn, &pr[k].m, b, ha ? at : NULL, NULL,
+        int ha = bl_lua_vec_field(L, e, fn, "at", 3, at);
+        bl_lua_mbs_make_marker(L, u, fn, &pr[k], b, ha ? at : NULL, NULL,
                     (int)bl_lua_optinteger_field(L, e, fn, "node", 0));
-        bl_mbs_marker_state(u->s, &pr[k].m, pr[k].r0, at);
         lua_pop(L, 1);
     }
     lua_pop(L, 1);
@@ -299,36 +220,53 @@ static int read_probes(lua_State *L, lsys *u, const char *fn, probe **out)
     return n;
 }
 
-/* push an empty history table (columns for the bodies and npr probes), remembered as the
- * system's last history; returns its stack index */
-static int new_history(lua_State *L, lsys *u, int npr)
+/* column `col` of a history block (offset off in each row) as a Lua array into table t */
+static void hist_column(lua_State *L, const bl_mbs_hist *h, int t, const char *key, size_t off)
 {
-    bl_mbs *s = u->s;
+    lua_createtable(L, h->nrow, 0);
+    for (int r = 0; r < h->nrow; r++) {
+        lua_pushnumber(L, bl_mbs_hist_row(h, r)[off]);
+        lua_rawseti(L, -2, r + 1);
+    }
+    lua_setfield(L, t, key);
+}
+
+/* push the history table {t=, kinetic=, ..., bodies = {[b] = {name=, x=, ...}}, probes =
+ * {{x=, ..., ux=, ...}}} of h, remembered as the system's last history */
+static void push_history(lua_State *L, lsys *u, const bl_mbs_hist *h)
+{
     lua_newtable(L);
     int H = lua_gettop(L);
-    hist_new_cols(L, H, top_cols);
-    lua_newtable(L);
-    for (int b = 1; b < s->nb; b++) {
+    for (int i = 0; i < BL_MBS_HIST_NTOP; i++)
+        hist_column(L, h, H, bl_mbs_hist_top_cols[i], (size_t)i);
+    lua_createtable(L, h->nbody, 0);
+    for (int b = 1; b <= h->nbody; b++) {
         lua_newtable(L);
-        hist_new_cols(L, lua_gettop(L), body_cols);
-        lua_pushstring(L, s->bodies[b].name);
-        lua_setfield(L, -2, "name");
+        int bt = lua_gettop(L);
+        size_t off = (size_t)(bl_mbs_hist_body(h, 0, b) - bl_mbs_hist_row(h, 0));
+        for (int i = 0; i < BL_MBS_HIST_NBODY; i++)
+            hist_column(L, h, bt, bl_mbs_hist_body_cols[i], off + (size_t)i);
+        lua_pushstring(L, u->s->bodies[b].name);
+        lua_setfield(L, bt, "name");
         lua_rawseti(L, -2, b);
     }
     lua_setfield(L, H, "bodies");
-    lua_newtable(L);
-    for (int k = 0; k < npr; k++) {
+    lua_createtable(L, h->nprobe, 0);
+    for (int k = 0; k < h->nprobe; k++) {
         lua_newtable(L);
-        hist_new_cols(L, lua_gettop(L), probe_cols);
+        int pt = lua_gettop(L);
+        size_t off = (size_t)(bl_mbs_hist_probe(h, 0, k) - bl_mbs_hist_row(h, 0));
+        for (int i = 0; i < BL_MBS_HIST_NPROBE; i++)
+            hist_column(L, h, pt, bl_mbs_hist_probe_cols[i], off + (size_t)i);
         lua_rawseti(L, -2, k + 1);
     }
     lua_setfield(L, H, "probes");
     if (u->hist_ref != LUA_NOREF) luaL_unref(L, LUA_REGISTRYINDEX, u->hist_ref);
     lua_pushvalue(L, H);
     u->hist_ref = luaL_ref(L, LUA_REGISTRYINDEX);
-    return H;
 }
 
+/* sys:run{t_end= | duration=, every=, progress=, probes=}: the loop is bl_mbs_run (run.h) */
 static int m_run(lua_State *L)
 {
     static const char *const keys[] = { "t_end", "duration", "every", "progress", "probes", NULL };
@@ -339,40 +277,22 @@ static int m_run(lua_State *L)
     bl_lua_checkopts(L, 2, fn, keys);
     if (bl_mbs_init(s)) return fail(L, fn);
     double t0 = s->t;
-    double tend = bl_lua_optnumber_field(L, 2, fn, "t_end", NAN);
+    bl_mbs_run_opts o = { 0 };
+    o.t_end = bl_lua_optnumber_field(L, 2, fn, "t_end", NAN);
     double dur = bl_lua_optnumber_field(L, 2, fn, "duration", NAN);
-    if (isnan(tend)) tend = t0 + dur;
-    if (!(tend > t0)) luaL_error(L, "%s: give t_end > current time %g s or duration > 0", fn, t0);
-    double every = bl_lua_optnumber_field(L, 2, fn, "every", 0);
-    if (every < 0) luaL_error(L, "%s: 'every' must be >= 0 s", fn);
-    int progress = bl_lua_optboolean_field(L, 2, fn, "progress", 1);
-    probe *pr;
-    int npr = read_probes(L, u, fn, &pr);
-    int H = new_history(L, u, npr);
-    lua_Integer row = 1;
-    record(L, u, H, row++, pr, npr);
-    bl_progress p;
-    bl_ctx *c = bl_lua_ctx(L);
-    int quiet = c->quiet;
-    if (!progress) c->quiet = 1;
-    bl_progress_begin(&p, c, NULL, "mbs run", tend - t0, "s");
-    int st = 0;
-    double tnext = every > 0 ? t0 + every : tend;
-    while (s->t < tend - 1e-12 * fmax(1.0, fabs(tend))) {
-        double stop = fmin(tnext, tend);
-        st = bl_mbs_step(s, stop);
-        if (st) break;
-        if (every == 0 || s->t >= tnext - 1e-12 * fmax(1.0, fabs(tnext))) {
-            record(L, u, H, row++, pr, npr);
-            if (every > 0)
-                while (tnext <= s->t + 1e-12 * fmax(1.0, fabs(tnext))) tnext += every;
-        }
-        if ((st = bl_progress_update(&p, s->t - t0))) break;
-    }
-    bl_progress_end(&p);
-    c->quiet = quiet;
+    if (isnan(o.t_end)) o.t_end = t0 + dur;
+    if (!(o.t_end > t0)) luaL_error(L, "%s: give t_end > current time %g s or duration > 0", fn, t0);
+    o.every = bl_lua_optnumber_field(L, 2, fn, "every", 0);
+    if (o.every < 0) luaL_error(L, "%s: 'every' must be >= 0 s", fn);
+    o.progress = bl_lua_optboolean_field(L, 2, fn, "progress", 1);
+    bl_marker *pr;
+    o.nprobe = read_probes(L, u, fn, &pr);
+    o.probes = pr;
+    bl_mbs_hist_free(&u->hist);
+    int st = bl_mbs_run(s, &o, &u->hist); /* u->hist: freed by __gc if a Lua error follows */
+    if (u->hist) push_history(L, u, u->hist);
+    bl_mbs_hist_free(&u->hist);
     if (st) return fail(L, fn); /* the history so far stays in System:history() */
-    lua_pushvalue(L, H);
     return 1;
 }
 
@@ -382,15 +302,6 @@ static int m_history(lua_State *L)
     if (u->hist_ref == LUA_NOREF) lua_pushnil(L);
     else lua_rawgeti(L, LUA_REGISTRYINDEX, u->hist_ref);
     return 1;
-}
-
-static void push_vec(lua_State *L, const double *v, int n)
-{
-    lua_createtable(L, n, 0);
-    for (int i = 0; i < n; i++) {
-        lua_pushnumber(L, v[i]);
-        lua_rawseti(L, -2, i + 1);
-    }
 }
 
 static int m_state(lua_State *L)
@@ -404,15 +315,15 @@ static int m_state(lua_State *L)
     double p[4];
     bl_quat_from_mat(A, p);
     lua_newtable(L);
-    push_vec(L, R, 3), lua_setfield(L, -2, "position");
-    push_vec(L, Rd, 3), lua_setfield(L, -2, "velocity");
-    push_vec(L, w, 3), lua_setfield(L, -2, "omega");
-    push_vec(L, p, 4), lua_setfield(L, -2, "orientation");
-    push_vec(L, A, 9), lua_setfield(L, -2, "rotation");
+    bl_lua_pushvec(L, R, 3), lua_setfield(L, -2, "position");
+    bl_lua_pushvec(L, Rd, 3), lua_setfield(L, -2, "velocity");
+    bl_lua_pushvec(L, w, 3), lua_setfield(L, -2, "omega");
+    bl_lua_pushvec(L, p, 4), lua_setfield(L, -2, "orientation");
+    bl_lua_pushvec(L, A, 9), lua_setfield(L, -2, "rotation");
     double *qd, *q = bl_mbs_modal_q(u->s, b, &qd);
     if (q) {
-        push_vec(L, q, u->s->bodies[b].nmodes), lua_setfield(L, -2, "q");
-        push_vec(L, qd, u->s->bodies[b].nmodes), lua_setfield(L, -2, "qdot");
+        bl_lua_pushvec(L, q, u->s->bodies[b].nmodes), lua_setfield(L, -2, "q");
+        bl_lua_pushvec(L, qd, u->s->bodies[b].nmodes), lua_setfield(L, -2, "qdot");
     }
     return 1;
 }
@@ -432,15 +343,15 @@ static int m_set_state(lua_State *L)
     int moving = bd->type == BL_BODY_RIGID || !bd->fixed_frame;
     double *q = s->y + bd->iq, *v = s->y + s->nq + bd->iv, w[3], p[4];
     if (moving) {
-        bl_lua_mbs_vec_field(L, 3, fn, "position", 3, q);
-        if (bl_lua_mbs_vec_field(L, 3, fn, "orientation", 4, p)) {
+        bl_lua_vec_field(L, 3, fn, "position", 3, q);
+        if (bl_lua_vec_field(L, 3, fn, "orientation", 4, p)) {
             if (fabs(bl_quat_normalize(p) - 1) > 1e-6)
                 luaL_error(L, "%s: orientation must be a unit quaternion", fn);
             memcpy(q + 3, p, sizeof p);
         }
-        bl_lua_mbs_vec_field(L, 3, fn, "velocity", 3, v);
+        bl_lua_vec_field(L, 3, fn, "velocity", 3, v);
         /* omega is given in body axes, as for System:rigid */
-        if (bl_lua_mbs_vec_field(L, 3, fn, "omega", 3, w)) memcpy(v + 3, w, sizeof w);
+        if (bl_lua_vec_field(L, 3, fn, "omega", 3, w)) memcpy(v + 3, w, sizeof w);
     } else {
         lua_getfield(L, 3, "position");
         int bad = !lua_isnil(L, -1);
@@ -451,8 +362,8 @@ static int m_set_state(lua_State *L)
     }
     if (bd->type == BL_BODY_FFR) {
         int n = bd->nmodes, oq = bd->fixed_frame ? 0 : 7, ov = bd->fixed_frame ? 0 : 6;
-        bl_lua_mbs_vec_field(L, 3, fn, "q", n, q + oq);
-        bl_lua_mbs_vec_field(L, 3, fn, "qdot", n, v + ov);
+        bl_lua_vec_field(L, 3, fn, "q", n, q + oq);
+        bl_lua_vec_field(L, 3, fn, "qdot", n, v + ov);
     }
     bl_mbs_state_changed(s);
     return 0;
@@ -475,8 +386,8 @@ static int m_momentum(lua_State *L)
     if (bl_mbs_init(u->s)) return fail(L, "System:momentum");
     double P[3], H[3];
     bl_mbs_momentum(u->s, P, H);
-    push_vec(L, P, 3);
-    push_vec(L, H, 3);
+    bl_lua_pushvec(L, P, 3);
+    bl_lua_pushvec(L, H, 3);
     return 2;
 }
 
@@ -502,7 +413,7 @@ static int m_lambda(lua_State *L)
     double v[6];
     int n = bl_mbs_joint_lambda(u->s, j - 1, v);
     if (n < 0) return fail(L, "System:lambda");
-    push_vec(L, v, n);
+    bl_lua_pushvec(L, v, n);
     return 1;
 }
 

@@ -10,6 +10,7 @@
 #include <lua.h>
 
 #include "mbs.h"
+#include "run.h"
 
 /* a Lua function called from the integration (driver value, time function) */
 typedef struct lcb {
@@ -24,13 +25,11 @@ typedef struct lsys {
     lcb **cb;
     int ncb, capcb;
     int hist_ref;             /* registry ref of the last history table */
+    bl_mbs_hist *hist;        /* core history of a run while it is translated (else NULL) */
 } lsys;
 
 /* l_mbs.c */
 lsys *bl_lua_mbs_checksys(lua_State *L); /* the System at argument 1 */
-/* n numbers from field of the table at idx; returns 1 if present */
-int bl_lua_mbs_vec_field(lua_State *L, int idx, const char *fn, const char *field, int n,
-                         double *out);
 /* body number from field (number, 0 = ground, or name); def when absent, def < 0: required */
 int bl_lua_mbs_body_field(lua_State *L, lsys *u, int idx, const char *fn, const char *field,
                           int def);

@@ -6,6 +6,7 @@
  * time functions).  Conventions as in l_mbs.c; documented in docs/api/mbs.md.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -80,31 +81,32 @@ int bl_lua_mbs_rigid(lua_State *L)
     lua_getfield(L, 2, "inertia");
     if (lua_istable(L, -1) && luaL_len(L, -1) == 9) {
         lua_pop(L, 1);
-        bl_lua_mbs_vec_field(L, 2, fn, "inertia", 9, J);
+        bl_lua_vec_field(L, 2, fn, "inertia", 9, J);
     } else {
         lua_pop(L, 1);
-        if (!bl_lua_mbs_vec_field(L, 2, fn, "inertia", 3, d3))
+        if (!bl_lua_vec_field(L, 2, fn, "inertia", 3, d3))
             luaL_error(L, "%s: missing required field 'inertia' ({Ixx, Iyy, Izz} or 9 values)", fn);
         J[0] = d3[0], J[4] = d3[1], J[8] = d3[2];
     }
-    bl_lua_mbs_vec_field(L, 2, fn, "position", 3, R);
-    bl_lua_mbs_vec_field(L, 2, fn, "orientation", 4, p);
+    bl_lua_vec_field(L, 2, fn, "position", 3, R);
+    bl_lua_vec_field(L, 2, fn, "orientation", 4, p);
     if (lua_getfield(L, 2, "rotation") == LUA_TTABLE) {
         double ax[3] = { 0, 0, 1 };
-        bl_lua_mbs_vec_field(L, -1, fn, "axis", 3, ax);
+        bl_lua_vec_field(L, -1, fn, "axis", 3, ax);
         double ang = bl_lua_checknumber_field(L, lua_gettop(L), fn, "angle");
         bl_quat_from_axis_angle(ax, ang, p);
     }
     lua_pop(L, 1);
-    bl_lua_mbs_vec_field(L, 2, fn, "velocity", 3, v);
-    bl_lua_mbs_vec_field(L, 2, fn, "omega", 3, w);
+    bl_lua_vec_field(L, 2, fn, "velocity", 3, v);
+    bl_lua_vec_field(L, 2, fn, "omega", 3, w);
     int b = bl_mbs_add_rigid(u->s, name, m, J, R, p, v, w);
     if (b < 0) return bl_lua_fail(L, fn);
     lua_pushinteger(L, b);
     return 1;
 }
 
-/* matrix field: rows x cols numbers (table of rows) into a malloc'd array */
+/* matrix field: rows x cols numbers (table of rows) into Lua-owned scratch left on the
+ * stack until the call returns; NULL when the field is not a table */
 static double *mat_field(lua_State *L, int idx, const char *fn, const char *field, int rows,
                          int cols)
 {
@@ -112,25 +114,10 @@ static double *mat_field(lua_State *L, int idx, const char *fn, const char *fiel
         lua_pop(L, 1);
         return NULL;
     }
-    if (luaL_len(L, -1) != rows)
-        luaL_error(L, "%s: field '%s' must have %d rows, got %d", fn, field, rows,
-                   (int)luaL_len(L, -1));
     double *a = lua_newuserdatauv(L, (size_t)rows * cols * sizeof(double) + 1, 0);
-    for (int r = 0; r < rows; r++) {
-        lua_geti(L, -2, r + 1);
-        if (!lua_istable(L, -1) || luaL_len(L, -1) != cols)
-            luaL_error(L, "%s: field '%s' row %d must be a table of %d numbers", fn, field, r + 1,
-                       cols);
-        for (int c = 0; c < cols; c++) {
-            lua_geti(L, -1, c + 1);
-            if (!lua_isnumber(L, -1))
-                luaL_error(L, "%s: field '%s'[%d][%d] must be a number", fn, field, r + 1, c + 1);
-            a[(size_t)r * cols + c] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-        lua_pop(L, 1);
-    }
-    /* keep the userdata alive on the stack (below the table) until the call returns */
+    char what[96];
+    snprintf(what, sizeof what, "field '%s'", field);
+    bl_lua_checkmatrix(L, -2, fn, what, rows, cols, a);
     lua_insert(L, -2);
     lua_pop(L, 1);
     return a;
@@ -145,14 +132,9 @@ static double *num_list(lua_State *L, int idx, const char *fn, const char *field
     if (t == LUA_TNUMBER) {
         for (int i = 0; i < n; i++) a[i] = lua_tonumber(L, -1);
     } else if (t == LUA_TTABLE) {
-        if (luaL_len(L, -1) != n)
-            luaL_error(L, "%s: field '%s' must have %d values, got %d", fn, field, n,
-                       (int)luaL_len(L, -1));
-        for (int i = 0; i < n; i++) {
-            lua_geti(L, -1, i + 1);
-            a[i] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
+        char what[96];
+        snprintf(what, sizeof what, "field '%s'", field);
+        bl_lua_checkvec(L, -1, fn, what, n, a);
     } else if (t == LUA_TNIL) {
         if (required) luaL_error(L, "%s: missing required field '%s'", fn, field);
         for (int i = 0; i < n; i++) a[i] = def;
@@ -277,8 +259,8 @@ int bl_lua_mbs_flexible(lua_State *L)
     /* the matrices stay on the stack (kept alive) until lua_settop below */
     int fixed = bl_lua_optboolean_field(L, 2, fn, "fixed", 0);
     double R[3] = { 0, 0, 0 }, p[4] = { 1, 0, 0, 0 };
-    bl_lua_mbs_vec_field(L, 2, fn, "position", 3, R);
-    bl_lua_mbs_vec_field(L, 2, fn, "orientation", 4, p);
+    bl_lua_vec_field(L, 2, fn, "position", 3, R);
+    bl_lua_vec_field(L, 2, fn, "orientation", 4, p);
     double *q0 = num_list(L, 2, fn, "q0", n, 0, 0), *qd0 = num_list(L, 2, fn, "qdot0", n, 0, 0);
     const char *name = bl_lua_optstring_field(L, 2, fn, "name", "");
     int b = bl_mbs_add_ffr(u->s, name, &d, fixed, R, p, q0, qd0);
@@ -326,8 +308,8 @@ int bl_lua_mbs_joint(lua_State *L)
     int bi = bl_lua_mbs_body_field(L, u, 2, fn, "i", 0);
     int bj = bl_lua_mbs_body_field(L, u, 2, fn, "j", -1);
     double at[3] = { 0, 0, 0 }, ax[3] = { 0, 0, 1 };
-    int has_at = bl_lua_mbs_vec_field(L, 2, fn, "at", 3, at);
-    int has_ax = bl_lua_mbs_vec_field(L, 2, fn, "axis", 3, ax);
+    int has_at = bl_lua_vec_field(L, 2, fn, "at", 3, at);
+    int has_ax = bl_lua_vec_field(L, 2, fn, "axis", 3, ax);
     (void)has_ax;
     int ni = (int)bl_lua_optinteger_field(L, 2, fn, "node_i", 0);
     int nj = (int)bl_lua_optinteger_field(L, 2, fn, "node_j", 0);
@@ -373,9 +355,9 @@ int bl_lua_mbs_spring(lua_State *L)
     int bi = bl_lua_mbs_body_field(L, u, 2, fn, "i", 0);
     int bj = bl_lua_mbs_body_field(L, u, 2, fn, "j", -1);
     double pi[3], pj[3], vel[3] = { 0, 0, 0 };
-    int hi = bl_lua_mbs_vec_field(L, 2, fn, "pi", 3, pi);
-    int hj = bl_lua_mbs_vec_field(L, 2, fn, "pj", 3, pj);
-    bl_lua_mbs_vec_field(L, 2, fn, "velocity", 3, vel);
+    int hi = bl_lua_vec_field(L, 2, fn, "pi", 3, pi);
+    int hj = bl_lua_vec_field(L, 2, fn, "pj", 3, pj);
+    bl_lua_vec_field(L, 2, fn, "velocity", 3, vel);
     bl_marker mi, mj;
     bl_lua_mbs_make_marker(L, u, fn, &mi, bi, hi ? pi : NULL, NULL,
                            (int)bl_lua_optinteger_field(L, 2, fn, "node_i", 0));
@@ -400,11 +382,11 @@ int bl_lua_mbs_bushing(lua_State *L)
     int bi = bl_lua_mbs_body_field(L, u, 2, fn, "i", 0);
     int bj = bl_lua_mbs_body_field(L, u, 2, fn, "j", -1);
     double at[3], K[6] = { 0 }, C[6] = { 0 }, vel[3] = { 0, 0, 0 };
-    int ha = bl_lua_mbs_vec_field(L, 2, fn, "at", 3, at);
-    if (!bl_lua_mbs_vec_field(L, 2, fn, "K", 6, K))
+    int ha = bl_lua_vec_field(L, 2, fn, "at", 3, at);
+    if (!bl_lua_vec_field(L, 2, fn, "K", 6, K))
         luaL_error(L, "%s: missing required field 'K'", fn);
-    bl_lua_mbs_vec_field(L, 2, fn, "C", 6, C);
-    bl_lua_mbs_vec_field(L, 2, fn, "velocity", 3, vel);
+    bl_lua_vec_field(L, 2, fn, "C", 6, C);
+    bl_lua_vec_field(L, 2, fn, "velocity", 3, vel);
     double ez[3] = { 0, 0, 1 };
     bl_marker mi, mj;
     bl_lua_mbs_make_marker(L, u, fn, &mi, bi, ha ? at : NULL, ez,
@@ -426,7 +408,7 @@ static int vec_force(lua_State *L, int torque)
     bl_lua_checkopts(L, 2, fn, keys);
     int b = bl_lua_mbs_body_field(L, u, 2, fn, "body", -1);
     double at[3], v[3] = { 0, 0, 0 };
-    int ha = bl_lua_mbs_vec_field(L, 2, fn, "at", 3, at);
+    int ha = bl_lua_vec_field(L, 2, fn, "at", 3, at);
     bl_marker m;
     bl_lua_mbs_make_marker(L, u, fn, &m, b, ha ? at : NULL, NULL,
                            (int)bl_lua_optinteger_field(L, 2, fn, "node", 0));
@@ -438,7 +420,7 @@ static int vec_force(lua_State *L, int torque)
         lua_pop(L, 1);
     } else {
         lua_pop(L, 1);
-        if (!bl_lua_mbs_vec_field(L, 2, fn, "value", 3, v))
+        if (!bl_lua_vec_field(L, 2, fn, "value", 3, v))
             luaL_error(L, "%s: missing required field 'value' ({x, y, z} or function(t))", fn);
     }
     const char *name = bl_lua_optstring_field(L, 2, fn, "name", torque ? "torque" : "force");

@@ -85,36 +85,6 @@ static int l_model_new(lua_State *L)
 
 /* ---- small helpers ------------------------------------------------------------------- */
 
-void bl_lua_model_vec3(lua_State *L, int idx, const char *fn, const char *what, double v[3])
-{
-    idx = lua_absindex(L, idx);
-    if (!lua_istable(L, idx))
-        luaL_error(L, "%s: %s must be a table {x, y, z}, got %s", fn, what,
-                   luaL_typename(L, idx));
-    for (int k = 0; k < 3; k++) {
-        lua_geti(L, idx, k + 1);
-        int ok;
-        v[k] = lua_tonumberx(L, -1, &ok);
-        if (!ok || !isfinite(v[k]))
-            luaL_error(L, "%s: %s[%d] must be a finite number, got %s", fn, what, k + 1,
-                       luaL_typename(L, -1));
-        lua_pop(L, 1);
-    }
-}
-
-int bl_lua_model_vec3_field(lua_State *L, int idx, const char *fn, const char *f, double v[3])
-{
-    if (lua_getfield(L, idx, f) == LUA_TNIL) {
-        lua_pop(L, 1);
-        return 0;
-    }
-    char what[64];
-    snprintf(what, sizeof what, "field '%s'", f);
-    bl_lua_model_vec3(L, -1, fn, what, v);
-    lua_pop(L, 1);
-    return 1;
-}
-
 int bl_lua_model_named_field(lua_State *L, int idx, const char *fn, const char *f, bl_model *m,
                              int (*find)(const bl_model *, const char *), int n, int def)
 {
@@ -175,15 +145,11 @@ static void section_shape(lua_State *L, const char *fn, bl_section *t)
     static const int want[] = {2, 4};
     for (int s = 0; s < 2; s++) {
         if (lua_getfield(L, 2, shapes[s]) != LUA_TNIL) {
-            if (!lua_istable(L, -1) || (int)luaL_len(L, -1) != want[s])
-                luaL_error(L, "%s: field '%s' must be a table of %d numbers [m]", fn, shapes[s],
-                           want[s]);
-            for (int i = 0; i < want[s]; i++) {
-                lua_geti(L, -1, i + 1);
-                v[i] = lua_tonumber(L, -1);
-                lua_pop(L, 1);
-                if (!(v[i] > 0)) luaL_error(L, "%s: %s[%d] must be > 0", fn, shapes[s], i + 1);
-            }
+            char what[32];
+            snprintf(what, sizeof what, "field '%s'", shapes[s]);
+            bl_lua_checkvec(L, -1, fn, what, want[s], v);
+            for (int i = 0; i < want[s]; i++)
+                if (!(v[i] > 0)) luaL_error(L, "%s: %s[%d] must be > 0 [m]", fn, what, i + 1);
             if (s == 0) bl_section_rectangle(v[0], v[1], t);
             else bl_section_isection(v[0], v[1], v[2], v[3], t);
         }
@@ -211,7 +177,7 @@ static int m_section(lua_State *L)
     if (k >= 0) t.ky = t.kz = k;
     t.ky = bl_lua_optnumber_field(L, 2, fn, "ky", t.ky);
     t.kz = bl_lua_optnumber_field(L, 2, fn, "kz", t.kz);
-    bl_lua_model_vec3_field(L, 2, fn, "orient", t.orient);
+    bl_lua_vec_field(L, 2, fn, "orient", 3, t.orient);
     int r = bl_model_add_section(m, &t);
     if (r < 0) return bl_lua_fail(L, fn);
     lua_pushstring(L, m->sec[r].name);
@@ -274,13 +240,7 @@ static void block_corners(lua_State *L, const char *fn, bl_block_opts *o)
     if (lua_getfield(L, 2, "corners") != LUA_TNIL) {
         if (!lua_istable(L, -1) || luaL_len(L, -1) != 8)
             luaL_error(L, "%s: field 'corners' must hold 8 points {x, y, z} (C3D8 order)", fn);
-        for (int a = 0; a < 8; a++) {
-            char what[32];
-            snprintf(what, sizeof what, "corners[%d]", a + 1);
-            lua_geti(L, -1, a + 1);
-            bl_lua_model_vec3(L, -1, fn, what, o->corner[a]);
-            lua_pop(L, 1);
-        }
+        bl_lua_checkmatrix(L, -1, fn, "field 'corners'", 8, 3, &o->corner[0][0]);
         lua_pop(L, 1);
         if (lua_getfield(L, 2, "box") != LUA_TNIL)
             luaL_error(L, "%s: give either 'corners' or 'box', not both", fn);
@@ -290,12 +250,9 @@ static void block_corners(lua_State *L, const char *fn, bl_block_opts *o)
     lua_pop(L, 1);
     if (lua_getfield(L, 2, "box") == LUA_TNIL)
         luaL_error(L, "%s: field 'corners' (8 points) or 'box' ({x0,y0,z0},{x1,y1,z1}) required", fn);
-    double lo[3], hi[3];
-    lua_geti(L, -1, 1);
-    bl_lua_model_vec3(L, -1, fn, "box[1]", lo);
-    lua_geti(L, -2, 2);
-    bl_lua_model_vec3(L, -1, fn, "box[2]", hi);
-    lua_pop(L, 3);
+    double box[6], *lo = box, *hi = box + 3;
+    bl_lua_checkmatrix(L, -1, fn, "field 'box'", 2, 3, box);
+    lua_pop(L, 1);
     for (int a = 0; a < 8; a++) {
         o->corner[a][0] = (a == 1 || a == 2 || a == 5 || a == 6) ? hi[0] : lo[0];
         o->corner[a][1] = (a == 2 || a == 3 || a == 6 || a == 7) ? hi[1] : lo[1];
@@ -346,17 +303,11 @@ static int m_beam(lua_State *L)
         if (!lua_istable(L, -1)) luaL_error(L, "%s: field 'points' must be a table of points", fn);
         np = (int)luaL_len(L, -1);
         pts = lua_newuserdatauv(L, (size_t)(np > 0 ? np : 1) * 3 * sizeof(double), 0);
-        for (int i = 0; i < np; i++) {
-            char what[32];
-            snprintf(what, sizeof what, "points[%d]", i + 1);
-            lua_geti(L, -2, i + 1);
-            bl_lua_model_vec3(L, -1, fn, what, pts + 3 * i);
-            lua_pop(L, 1);
-        }
+        bl_lua_checkmatrix(L, -2, fn, "field 'points'", np, 3, pts);
     } else {
         pts = lua_newuserdatauv(L, 6 * sizeof(double), 0);
-        if (!bl_lua_model_vec3_field(L, 2, fn, "from", pts) ||
-            !bl_lua_model_vec3_field(L, 2, fn, "to", pts + 3))
+        if (!bl_lua_vec_field(L, 2, fn, "from", 3, pts) ||
+            !bl_lua_vec_field(L, 2, fn, "to", 3, pts + 3))
             luaL_error(L, "%s: give 'points' = {{x,y,z}, ...} or 'from' and 'to'", fn);
         np = 2;
     }
@@ -513,8 +464,8 @@ static int m_load(lua_State *L)
     bl_model *m = bl_lua_checkmodel(L, 1);
     bl_lua_checkopts(L, 2, fn, keys);
     double f6[6] = {0};
-    int has = bl_lua_model_vec3_field(L, 2, fn, "force", f6);
-    has |= bl_lua_model_vec3_field(L, 2, fn, "moment", f6 + 3);
+    int has = bl_lua_vec_field(L, 2, fn, "force", 3, f6);
+    has |= bl_lua_vec_field(L, 2, fn, "moment", 3, f6 + 3);
     if (!has) luaL_error(L, "%s: give 'force' = {fx, fy, fz} [N] and/or 'moment' [N m]", fn);
     int total = bl_lua_optboolean_field(L, 2, fn, "total", 0);
     int n;
@@ -542,7 +493,7 @@ static int m_gravity(lua_State *L)
                 luaL_error(L, "Model:gravity: expected {gx, gy, gz} [m/s^2], found key %s",
                            lua_tostring(L, -1) ? lua_tostring(L, -1) : luaL_typename(L, -1));
         }
-        bl_lua_model_vec3(L, 2, "Model:gravity", "the acceleration", g);
+        bl_lua_checkvec(L, 2, "Model:gravity", "the acceleration", 3, g);
         memcpy(m->gravity, g, sizeof g);
         m->revision++;
     }

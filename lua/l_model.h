@@ -12,10 +12,7 @@
 struct bl_model;
 
 /* l_model.c: parameter helpers shared by the Model methods. */
-/* Read a 3-vector at stack index idx (a table {x, y, z}); errors name fn/what. */
-void bl_lua_model_vec3(lua_State *L, int idx, const char *fn, const char *what, double v[3]);
-/* Field `f` of the table at idx as a 3-vector; returns 0 if absent. */
-int bl_lua_model_vec3_field(lua_State *L, int idx, const char *fn, const char *f, double v[3]);
+/* (3-vectors: bl_lua_checkvec / bl_lua_vec_field of bl_lua.h) */
 /* Index of a named catalogue entry given in field f (string); def when absent. */
 int bl_lua_model_named_field(lua_State *L, int idx, const char *fn, const char *f,
                              struct bl_model *m,

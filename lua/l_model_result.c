@@ -88,7 +88,7 @@ static const char *const RES_FIELDS[] = {"ux", "uy", "uz", "rx", "ry", "rz", "um
 static int res_field(lua_State *L)
 {
     bl_static_result *r = checkres(L, 1);
-    int k = luaL_checkoption(L, 2, NULL, RES_FIELDS);
+    int k = bl_lua_checkenum(L, 2, "StaticResult:field", "the component", RES_FIELDS);
     lua_createtable(L, r->nnodes, 0);
     for (int i = 0; i < r->nnodes; i++) {
         lua_pushnumber(L, res_comp(r, i, k));
@@ -101,7 +101,7 @@ static int res_field(lua_State *L)
 static int res_max(lua_State *L)
 {
     bl_static_result *r = checkres(L, 1);
-    int k = luaL_checkoption(L, 2, NULL, RES_FIELDS), best = 0;
+    int k = bl_lua_checkenum(L, 2, "StaticResult:max", "the component", RES_FIELDS), best = 0;
     for (int i = 1; i < r->nnodes; i++)
         if (fabs(res_comp(r, i, k)) > fabs(res_comp(r, best, k))) best = i;
     lua_pushnumber(L, r->nnodes ? res_comp(r, best, k) : 0.0);

@@ -288,13 +288,9 @@ static void select_geometry(lua_State *L, bl_model *m, int is_el, double tol, in
     const char *fn = "Model:select";
     int *b, nb;
     if (lua_getfield(L, 2, "box") != LUA_TNIL) {
-        double lo[3], hi[3];
+        double box[6], *lo = box, *hi = box + 3;
         if (!lua_istable(L, -1)) luaL_error(L, "%s: field 'box' must be {{x0,y0,z0},{x1,y1,z1}}", fn);
-        lua_geti(L, -1, 1);
-        bl_lua_model_vec3(L, -1, fn, "box[1]", lo);
-        lua_geti(L, -2, 2);
-        bl_lua_model_vec3(L, -1, fn, "box[2]", hi);
-        lua_pop(L, 2);
+        bl_lua_checkmatrix(L, -1, fn, "field 'box'", 2, 3, box);
         for (int d = 0; d < 3; d++)
             if (lo[d] > hi[d]) {
                 double t = lo[d];
@@ -310,8 +306,8 @@ static void select_geometry(lua_State *L, bl_model *m, int is_el, double tol, in
         static const char *const pk[] = {"point", "normal", "tol", NULL};
         double p[3], nr[3];
         bl_lua_checkopts(L, -1, "Model:select plane", pk);
-        if (!bl_lua_model_vec3_field(L, -1, "Model:select plane", "point", p) ||
-            !bl_lua_model_vec3_field(L, -1, "Model:select plane", "normal", nr))
+        if (!bl_lua_vec_field(L, -1, "Model:select plane", "point", 3, p) ||
+            !bl_lua_vec_field(L, -1, "Model:select plane", "normal", 3, nr))
             luaL_error(L, "%s: field 'plane' needs point = {x,y,z} and normal = {nx,ny,nz}", fn);
         double pt = bl_lua_optnumber_field(L, -1, "Model:select plane", "tol", tol);
         if (is_el) luaL_error(L, "%s: 'plane' selects nodes (use elements = false)", fn);
@@ -379,7 +375,7 @@ int bl_lua_model_select(lua_State *L)
     }
     lua_pop(L, 1);
     double x[3];
-    if (bl_lua_model_vec3_field(L, 2, fn, "near", x)) {
+    if (bl_lua_vec_field(L, 2, fn, "near", 3, x)) {
         if (is_el) luaL_error(L, "%s: 'near' selects nodes", fn);
         int k = bl_select_near(m, x, cur, n, NULL);
         n = k >= 0;

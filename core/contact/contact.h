@@ -118,8 +118,10 @@ int bl_creep_forces(bl_ctx *ctx, int method, const bl_creep_input *in, bl_creep_
 int bl_fastsim(bl_ctx *ctx, const bl_creep_input *in, const bl_kalker *k,
                bl_creep_output *out);
 
-/* Names of the methods ("linear", "johnson_vermeulen", "shen_hedrick_elkins", "fastsim")
- * and the lookup; bl_creep_method returns -1 for an unknown name. */
+/* Names of the methods ("linear", "johnson_vermeulen", "shen_hedrick_elkins", "fastsim"),
+ * indexed by BL_CREEP_* and NULL-terminated (the bindings' choice list), and the lookup;
+ * bl_creep_method returns -1 for an unknown name. */
+extern const char *const bl_creep_method_names[];
 const char *bl_creep_method_name(int method);
 int bl_creep_method(const char *name);
 

@@ -22,19 +22,19 @@
 
 #include "contact.h"
 
-static const char *const method_names[] = {"linear", "johnson_vermeulen",
-                                           "shen_hedrick_elkins", "fastsim", NULL};
+const char *const bl_creep_method_names[] = {"linear", "johnson_vermeulen",
+                                             "shen_hedrick_elkins", "fastsim", NULL};
 
 const char *bl_creep_method_name(int method)
 {
     if (method < 0 || method > BL_CREEP_FASTSIM) return "?";
-    return method_names[method];
+    return bl_creep_method_names[method];
 }
 
 int bl_creep_method(const char *name)
 {
-    for (int i = 0; method_names[i]; i++)
-        if (strcmp(name, method_names[i]) == 0) return i;
+    for (int i = 0; bl_creep_method_names[i]; i++)
+        if (strcmp(name, bl_creep_method_names[i]) == 0) return i;
     return -1;
 }
 
