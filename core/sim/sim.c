@@ -73,6 +73,7 @@ const bl_modes_rows *bl_sim_rows(const bl_sim *s) { return s->rows; }
 const bl_hist *bl_sim_history(const bl_sim *s) { return s->hist; }
 double bl_sim_time(const bl_sim *s) { return s->mbs->t; }
 double bl_sim_step_size(const bl_sim *s) { return s->ready ? s->o.dt : 0; }
+const char *bl_sim_warning(const bl_sim *s) { return s->warning[0] ? s->warning : NULL; }
 double bl_sim_lead_speed(const bl_sim *s) { return s->lead_speed; }
 void bl_sim_set_lead_speed(bl_sim *s, double v)
 {
@@ -533,6 +534,9 @@ int bl_sim_init(bl_sim *s, const bl_sim_opts *o)
     if (op.dt < 0 || !isfinite(op.dt))
         return bl_ctx_error(s->ctx, BL_EINVAL, "dt = %g must be > 0", op.dt);
     if (op.dt == 0) op.dt = rec;
+    else if (op.dt > 1.5 * rec && op.dt <= mx)
+        snprintf(s->warning, sizeof s->warning, "dt = %.3g s is larger than the recommended %.3g s "
+                 "(%s): stable, but the coupling is resolved coarsely", op.dt, rec, why);
     if (op.dt > mx)
         return bl_ctx_error(s->ctx, BL_EINVAL, "dt = %g s is too large: the explicit coupling is "
                             "stable only below %.3g s (%s); recommended %.3g s", op.dt, mx, why_max, rec);

@@ -108,6 +108,9 @@ typedef struct bl_sim_opts {
  * large for the stiffest coupling (BL_EINVAL "dt = .. s is larger than the stable .. s of
  * <what>"), rigid-body modes under a static load. */
 int bl_sim_init(bl_sim *s, const bl_sim_opts *o);
+/* The warning of bl_sim_init (a given dt above the recommended step: stable but inaccurate),
+ * or NULL. */
+const char *bl_sim_warning(const bl_sim *s);
 /* Recommended and maximum stable step [s] of the loads and elements (after init or before),
  * with what sets each (why, why_max may be NULL). */
 void bl_sim_dt(bl_sim *s, double *dt_rec, double *dt_max, const char **why,

@@ -61,6 +61,7 @@ struct bl_sim {
     double *Qs;              /* [ncols] scratch */
     double dt_rec, dt_max;   /* element suggestions */
     char why[128], why_max[128];
+    char warning[320];       /* set by bl_sim_init when dt exceeds the recommendation */
     double lead_speed;
     int has_lead;
     /* energy bookkeeping (trapezoidal rule over accepted steps) */
