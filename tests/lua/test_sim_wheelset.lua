@@ -62,6 +62,15 @@ local bmax, wk = balance(h)
 print(string.format("rolling: energy balance %.3e J of work %.3e J", bmax, wk))
 T.check(wk > 0 and bmax <= 1e-3 * wk, "coupled run energy balance")
 
+-- starting on the rigid rail end (layout.params.rigid_length) and running onto the flexible rail
+local near = lay.rails.right.nodes[3]
+local hr = ballast.simulation{ model = m, modes = modes, layout = lay, progress = false, t_end = 0.03,
+  every = 1e-3, wheelsets = { { x0 = -0.2, speed = v, axle_load = 1e5 } }, probes = { p = { node = near } } }:run()
+local nr = #hr.t
+T.check(math.abs(hr.probes.p.uz[1]) < 0.1 * math.abs(hr.probes.p.uz[nr]), "no deflection while on the rigid end")
+T.check(hr.probes.p.uz[nr] < 0, "the flexible rail deflects once the wheel is on it")
+T.check(hr.wheelsets[1].contact.right.N[nr] > 0.3 * W / 2, "still in contact after the transition")
+
 -- errors name the field
 T.raises(function() run({ x0 = 0.5, speeed = 3 }, 0.01) end, "wheelsets%[1%]: unknown parameter 'speeed'",
          "unknown wheelset key")
