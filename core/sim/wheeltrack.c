@@ -24,6 +24,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <cblas.h>
+
 #include "wheeltrack_internal.h"
 
 void bl_wheeltrack_defaults(bl_wheeltrack_opts *o)
@@ -177,23 +179,26 @@ void bl_wt_set_rail(bl_wheeltrack *wt, wt_side *sd, const double *q, const doubl
     bl_rail *r = sd->rail;
     int lo, hi;
     window(r, xw, &lo, &hi);
+    /* FE nodes of the window: one block of consecutive rows of Phi (BLAS dgemv) */
+    int a = lo - sd->off > 0 ? lo - sd->off : 0;
+    int b = hi - sd->off < sd->nfe - 1 ? hi - sd->off : sd->nfe - 1;
     for (int j = lo; j <= hi; j++) {
         int i = j - sd->off;
-        double *qj = r->q + 6 * j, *vj = r->qd + 6 * j;
-        if (!sd->phi || !q || i < 0 || i >= sd->nfe) {
-            memset(qj, 0, 6 * sizeof(double));
-            memset(vj, 0, 6 * sizeof(double));
-            continue;
-        }
-        for (int d = 0; d < 6; d++) {
-            const double *row = sd->phi + (size_t)(6 * i + d) * sd->ld;
-            double a = 0, b = 0;
-            for (int k = 0; k < wt->m; k++) a += row[k] * q[k];
-            if (qd)
-                for (int k = 0; k < wt->m; k++) b += row[k] * qd[k];
-            qj[d] = a, vj[d] = b;
+        if (!sd->phi || !q || i < a || i > b) {
+            memset(r->q + 6 * j, 0, 6 * sizeof(double));
+            memset(r->qd + 6 * j, 0, 6 * sizeof(double));
         }
     }
+    if (!sd->phi || !q || a > b) return;
+    const double *blk = sd->phi + (size_t)6 * a * sd->ld;
+    int nr = 6 * (b - a + 1), j0 = a + sd->off;
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, nr, wt->m, 1.0, blk, sd->ld, q, 1, 0.0,
+                r->q + 6 * j0, 1);
+    if (qd)
+        cblas_dgemv(CblasRowMajor, CblasNoTrans, nr, wt->m, 1.0, blk, sd->ld, qd, 1, 0.0,
+                    r->qd + 6 * j0, 1);
+    else
+        memset(r->qd + 6 * j0, 0, (size_t)nr * sizeof(double));
 }
 
 int bl_wt_rail_modal(bl_wheeltrack *wt, wt_side *sd, double x, double s_r, const double F[3],
@@ -201,14 +206,15 @@ int bl_wt_rail_modal(bl_wheeltrack *wt, wt_side *sd, double x, double s_r, const
 {
     int e;
     if (bl_rail_generalized(sd->rail, x, s_r, F, M, sd->Q6, &e)) return BL_EINVAL;
-    for (int k = 0; k < 12; k++) {
-        double v = sd->Q6[6 * e + k];
-        sd->Q6[6 * e + k] = 0;
-        int i = e + k / 6 - sd->off;
-        if (!sd->phi || !Qm || i < 0 || i >= sd->nfe || v == 0) continue;
-        const double *row = sd->phi + (size_t)(6 * i + k % 6) * sd->ld;
-        for (int j = 0; j < wt->m; j++) Qm[j] += row[j] * v;
-    }
+    /* the element's 12 DOF: rows of its FE nodes (consecutive), Qm += Phi_rows^T Qe */
+    int i0 = e - sd->off, k0 = 0, k1 = 12;
+    if (i0 < 0) k0 = 6;                       /* first node rigid (extension) */
+    if (i0 + 1 >= sd->nfe) k1 = 6;            /* second node rigid */
+    if (sd->phi && Qm && k0 < k1 && i0 + k0 / 6 >= 0 && i0 + k0 / 6 < sd->nfe)
+        cblas_dgemv(CblasRowMajor, CblasTrans, k1 - k0, wt->m, 1.0,
+                    sd->phi + (size_t)(6 * i0 + k0) * sd->ld, sd->ld, sd->Q6 + 6 * e + k0, 1,
+                    1.0, Qm, 1);
+    memset(sd->Q6 + 6 * e, 0, 12 * sizeof(double));
     return BL_OK;
 }
 

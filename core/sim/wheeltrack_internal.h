@@ -8,7 +8,7 @@
 #include "wheeltrack.h"
 
 /* Half-width of the rail window updated from the modal coordinates around the wheel [m]. */
-#define BL_WT_WIN 0.5
+#define BL_WT_WIN 0.2
 
 typedef struct wt_side {
     bl_rail *rail;            /* owned; nodes = [x_min] + FE rail nodes + [x_max] */
