@@ -28,12 +28,19 @@ static lcb *new_cb(lua_State *L, lsys *u, int idx)
         u->cb = p;
         u->capcb = nc;
     }
-    lcb *c = malloc(sizeof *c);
-    if (!c) luaL_error(L, "out of memory");
+    /* everything that can raise comes before the malloc: the callback is owned by the
+     * System (freed by its __gc) from the moment it exists */
+    bl_ctx *ctx = bl_lua_ctx(L);
     lua_pushvalue(L, idx);
-    c->ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    int ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    lcb *c = malloc(sizeof *c);
+    if (!c) {
+        luaL_unref(L, LUA_REGISTRYINDEX, ref);
+        luaL_error(L, "out of memory");
+    }
+    c->ref = ref;
     c->L = L;
-    c->ctx = bl_lua_ctx(L);
+    c->ctx = ctx;
     u->cb[u->ncb++] = c;
     return c;
 }

@@ -561,39 +561,27 @@ static int modes_participation(lua_State *L)
     luaL_checktype(L, 3, LUA_TUSERDATA);
     bl_model *model = bl_lua_checkmodel(L, 3);
     bl_ctx *ctx = bl_lua_ctx(L);
+    /* Lua-owned scratch, allocated before the assembly exists (nothing leaks on a raise) */
+    size_t n = (size_t)(u->m->ndof > 0 ? u->m->ndof : 1);
+    double *r = lua_newuserdatauv(L, 2 * n * sizeof(double), 0), *mr = r + n;
+    double *g = lua_newuserdatauv(L, 2 * (size_t)(nm + 1) * sizeof(double), 0), *me = g + nm + 1;
     bl_assembly *a = NULL;
     int st = bl_assembly_new(ctx, model, &a);
     if (!st) st = bl_assembly_build(a, BL_ASM_M);
     if (!st && (a->dof->neq != u->m->ndof || u->m->rows))
         st = bl_ctx_error(ctx, BL_ESTATE, "Modes:participation: modes (%d rows) do not match "
                           "the model (%d free DOF)", u->m->ndof, a->dof->neq);
-    double *r = NULL, *mr = NULL, *g = NULL, *me = NULL;
     if (!st) {
-        int n = a->dof->neq;
-        r = calloc((size_t)n, sizeof(double));
-        mr = calloc((size_t)n, sizeof(double));
-        g = calloc((size_t)(nm + 1), sizeof(double));
-        me = calloc((size_t)(nm + 1), sizeof(double));
-        for (int i = 0; r && i < n; i++) r[i] = a->dof->eq_dof[i] == d ? 1.0 : 0.0;
-        if (r && mr && g && me) {
-            bl_assembly_symv(a->M, r, mr);
-            bl_modes_participation(u->m, mr, g, me);
-        } else st = BL_ENOMEM;
+        memset(mr, 0, n * sizeof(double));
+        memset(g, 0, 2 * (size_t)(nm + 1) * sizeof(double));
+        for (int i = 0; i < a->dof->neq; i++) r[i] = a->dof->eq_dof[i] == d ? 1.0 : 0.0;
+        bl_assembly_symv(a->M, r, mr);
+        bl_modes_participation(u->m, mr, g, me);
     }
     bl_assembly_free(&a);
-    if (st) {
-        free(r), free(mr), free(g), free(me);
-        return bl_lua_fail(L, "Modes:participation");
-    }
-    lua_createtable(L, (int)nm, 0);
-    lua_createtable(L, (int)nm, 0);
-    for (int j = 0; j < nm; j++) {
-        lua_pushnumber(L, g[j]);
-        lua_seti(L, -3, j + 1);
-        lua_pushnumber(L, me[j]);
-        lua_seti(L, -2, j + 1);
-    }
-    free(r), free(mr), free(g), free(me);
+    if (st) return bl_lua_fail(L, "Modes:participation");
+    bl_lua_pushvec(L, g, (int)nm);
+    bl_lua_pushvec(L, me, (int)nm);
     return 2;
 }
 

@@ -46,6 +46,15 @@ T.raises(function() res:field("uq") end, "StaticResult:field: the component is \
 T.raises(function() res:max(3) end, "StaticResult:max: the component must be a string, got number",
   "component type")
 
+-- Modes:participation: scratch allocated before the assembly, a core error after it
+local m2 = ballast.model()
+m2:material{ name = "steel", E = 210e9, nu = 0.3, rho = 7850 }
+m2:section{ name = "sq", rectangle = { 0.2, 0.2 } }
+m2:beam{ from = { 0, 0, 0 }, to = { 4, 0, 0 }, n = 4, section = "sq", material = "steel" }
+T.raises(function() modes:participation("z", m2) end, "Modes:participation: modes %(47 rows%) do not match",
+  "participation with another model")
+m2 = nil
+
 -- vector readers: one style, "fn: field 'name' must ..."
 T.raises(function() m:gravity{ 0, 0 } end, "Model:gravity: the acceleration must have 3 entries, got 2",
   "short vector")
