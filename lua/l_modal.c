@@ -183,27 +183,17 @@ static void damping_parse(lua_State *L, ldamp *d)
         static const char *const kinds[] = {"rayleigh", "full", NULL};
         d->kind = 4 + bl_lua_checkenum(L, -1, "Model:modal", "field 'damping'", kinds);
     } else if (t == LUA_TTABLE && lua_getfield(L, -1, "alpha") != LUA_TNIL) {
+        static const char *const rk[] = {"alpha", "beta", NULL};
+        lua_pop(L, 1);
+        bl_lua_checkopts(L, -1, "Model:modal damping", rk);
         d->kind = 3;
-        d->alpha = luaL_checknumber(L, -1);
-        lua_getfield(L, -2, "beta");
-        d->beta = luaL_optnumber(L, -1, 0);
-        lua_pop(L, 2);
+        d->alpha = bl_lua_checknumber_field(L, -1, "Model:modal damping", "alpha");
+        d->beta = bl_lua_optnumber_field(L, -1, "Model:modal damping", "beta", 0);
     } else if (t == LUA_TTABLE) {
         lua_pop(L, 1);
         d->kind = 2;
-        d->n = (int)luaL_len(L, -1);
-        for (int i = 0; i < d->n; i++) {
-            lua_geti(L, -1, i + 1);
-            luaL_checknumber(L, -1);
-            lua_pop(L, 1);
-        }
-        d->z = lua_newuserdatauv(L, sizeof(double) * (size_t)(d->n > 0 ? d->n : 1), 0);
+        d->z = bl_lua_checkarray(L, -1, "Model:modal", "field 'damping'", 0, &d->n);
         lua_insert(L, -2); /* Lua-owned scratch, kept below the damping field popped below */
-        for (int i = 0; i < d->n; i++) {
-            lua_geti(L, -1, i + 1);
-            d->z[i] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
     } else if (t != LUA_TNIL)
         luaL_error(L, "Model:modal: damping must be a number, a list, {alpha=, beta=}, "
                    "\"rayleigh\" or \"full\"");

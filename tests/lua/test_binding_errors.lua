@@ -34,7 +34,9 @@ T.raises(function() m:modal{ enrich = { nodes = { 1, 99 } } } end, "node 99 %(en
 T.raises(function() m:modal{ enrich = { nodes = { 1, 2 }, dofs = { "uz", "uq" } } } end,
   "Model:modal: enrich.dofs entry is \"uq\"", "bad enrich DOF after nodes")
 T.raises(function() m:modal{ count = 2, damping = { 0.01, "x" }, check = false } end,
-  "number", "bad damping list entry")
+  "Model:modal: field 'damping'%[2%] must be a finite number, got string", "bad damping list entry")
+T.raises(function() m:modal{ count = 2, damping = { alpha = 0.5, bta = 1e-5 }, check = false } end,
+  "Model:modal damping: unknown parameter 'bta' %(did you mean 'beta'%?%)", "Rayleigh damping typo")
 T.raises(function() modes:restrict{ 1, 1000 } end, "out of range", "restrict: bad node")
 
 -- enums through bl_lua_checkenum: the function and the argument are named
