@@ -241,11 +241,7 @@ static double *read_deform(lua_State *L, int idx, const char *fn, int nn, lua_In
 /* Read a vector of k numbers at idx into v; raises naming what. */
 void bl_lr_read_vec(lua_State *L, int idx, const char *fn, const char *what, int k, double *v)
 {
-    idx = lua_absindex(L, idx);
-    if (!lua_istable(L, idx) || luaL_len(L, idx) != k)
-        luaL_error(L, "%s: %s must be a table of %d numbers, got %s", fn, what, k,
-                   luaL_typename(L, idx));
-    bl_lr_read_array(L, idx, fn, what, v, k);
+    bl_lua_checkvec(L, idx, fn, what, k, v); /* the bindings' one vector reader */
 }
 
 /* ---- fields ------------------------------------------------------------------------ */
