@@ -329,8 +329,11 @@ int bl_wt_eval(bl_wheeltrack *wt, double t, const double R[3], const double A[9]
                                 bl_wt_side_name(k), r->x[0], r->x[r->n - 1]);
         bl_wt_set_rail(wt, sd, q, qd, R[0]);
         int st = bl_contact_eval(wt->ctx, r, wh, &wt->o.contact, &sd->st, &sd->res.res, NULL);
-        if (!st && sd->res.res.status == 2 && low_or_off(wt, k, R, A)) {
-            /* nothing found, maybe because the slots wait after a loss: search afresh */
+        if (!st && sd->res.res.ncontact == 0 && (sd->st.wait[0] > 0 || sd->st.wait[1] > 0)) {
+            /* nothing in contact while a slot waits (ecfa.c skips a slot's cold search for 16
+             * calls after it found nothing): when the contact jumps across the profile (tread
+             * <-> flange root) the new region would stay unsearched and the wheel unsupported
+             * for those calls; search afresh */
             memset(&sd->st, 0, sizeof sd->st);
             st = bl_contact_eval(wt->ctx, r, wh, &wt->o.contact, &sd->st, &sd->res.res, NULL);
         }
@@ -341,7 +344,7 @@ int bl_wt_eval(bl_wheeltrack *wt, double t, const double R[3], const double A[9]
         summarize(sd, R, a);
         for (int i = 0; i < sd->res.res.ncontact; i++) {
             double N = sd->res.res.c[i].N;
-            if (N > wt->max_force || !isfinite(N))
+            if ((N > wt->max_force && !wt->in_statics) || !isfinite(N))
                 return bl_ctx_error(wt->ctx, BL_EINVAL, "wheelset '%s': %s wheel contact force "
                                     "N = %.4g N at t = %g s, x = %g m is beyond any physical "
                                     "wheel load (limit %.4g N): check the rail sides (right rail"

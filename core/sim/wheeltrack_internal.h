@@ -37,6 +37,7 @@ struct bl_wheeltrack {
     double z_eq, roll_eq;     /*   wheelset height, roll and spin (warm start of the next */
     double spin_eq;           /*   pass) */
     double E, P, D;           /* energy figures of the last update */
+    int in_statics;           /* inside the static solve (no force sanity check) */
 };
 
 const char *bl_wt_side_name(int side);

@@ -77,27 +77,61 @@ static double axle_moment(const bl_wheeltrack *wt, const double A[9])
     return M;
 }
 
-/* Spin for steady rolling at the pose: the longitudinal creep forces' moment about the axle
- * vanishes (secant iteration; with one contact per wheel this is xi = 0, Omega = V / r). */
+/* Spin for steady rolling at the pose: the creep forces' moment about the axle vanishes.
+ * Each contact's longitudinal creepage changes sign at Omega = V / r_c (r_c its rolling
+ * radius), so the root lies in [V / r_max, V / r_min] over the active contacts (one radius:
+ * Omega = V / r, xi = 0); bracketed Illinois iteration (the moment saturates at mu N, a secant
+ * alone can run away). */
 static int solve_spin(bl_wheeltrack *wt, const double R0[3], double yaw, double z, double phi,
                       const double V[3], const double *q, double *Om, double A[9])
 {
-    double tol = 1e-13 * wt->o.static_load * wt->o.r0;
-    double o0 = *Om, f0 = axle_moment(wt, A), o1 = o0 * (1 + 1e-6) + 1e-9, f1;
-    if (fabs(f0) <= tol) return BL_OK;
-    for (int it = 0; it < 20; it++) {
-        if (it == 19) {                /* o1 not evaluated: keep the last evaluated one */
-            o1 = o0;
-            break;
+    double tol = 1e-13 * wt->o.static_load * wt->o.r0, rmin = INFINITY, rmax = 0;
+    double a[3] = {A[1], A[4], A[7]}, R[3] = {R0[0], R0[1], z}, xw[3], Aw[9];
+    bl_wt_wheel_frame(A, Aw);
+    for (int i = 0; i < 3; i++) xw[i] = Aw[3 * i];
+    double Vf = bl_dot3(V, xw);
+    for (int k = 0; k < 2; k++) {
+        const bl_contact_result *r = &wt->sd[k].res.res;
+        for (int i = 0; i < r->ncontact; i++) {
+            double l[3], la;
+            for (int j = 0; j < 3; j++) l[j] = r->c[i].p_w[j] - R[j];
+            la = bl_dot3(l, a);
+            for (int j = 0; j < 3; j++) l[j] -= la * a[j];
+            double rc = sqrt(bl_dot3(l, l));
+            rmin = fmin(rmin, rc), rmax = fmax(rmax, rc);
         }
-        int st = eval_static(wt, R0, yaw, z, phi, V, o1, q, A);
-        if (st) return st;
-        f1 = axle_moment(wt, A);
-        if (fabs(f1) <= tol || f1 == f0) break;
-        double o2 = o1 - f1 * (o1 - o0) / (f1 - f0);
-        o0 = o1, f0 = f1, o1 = o2;
     }
-    *Om = o1;
+    if (!(rmax > 0) || Vf == 0) return BL_OK;
+    double o0 = Vf / rmax * (1 - 1e-6 * (Vf > 0 ? 1 : -1)), o1 = Vf / rmin * (1 + 1e-6 * (Vf > 0 ? 1 : -1));
+    int st = eval_static(wt, R0, yaw, z, phi, V, o0, q, A);
+    if (st) return st;
+    double f0 = axle_moment(wt, A);
+    if (fabs(f0) <= tol) return *Om = o0, BL_OK;
+    if ((st = eval_static(wt, R0, yaw, z, phi, V, o1, q, A))) return st;
+    double f1 = axle_moment(wt, A);
+    if (fabs(f1) <= tol || f0 * f1 > 0) {        /* root at a bound (or none: the better end) */
+        if (f0 * f1 > 0 && fabs(f0) < fabs(f1)) {
+            *Om = o0;
+            return eval_static(wt, R0, yaw, z, phi, V, o0, q, A);
+        }
+        return *Om = o1, BL_OK;
+    }
+    int side = 0;
+    double o = o1;
+    for (int it = 0; it < 100; it++) {
+        o = (o0 * f1 - o1 * f0) / (f1 - f0);
+        if ((st = eval_static(wt, R0, yaw, z, phi, V, o, q, A))) return st;
+        double f = axle_moment(wt, A);
+        if (fabs(f) <= tol || fabs(o1 - o0) <= 1e-15 * fabs(o)) break;
+        if (f * f1 < 0) {
+            o0 = o1, f0 = f1;
+            side = 0;
+        } else if (++side > 1) {
+            f0 *= 0.5;
+        }
+        o1 = o, f1 = f;
+    }
+    *Om = o;
     return BL_OK;
 }
 
@@ -126,30 +160,36 @@ static int pose_eval(pose *P)
     return BL_OK;
 }
 
-/* Height of wheel k where F_k = Wk (the other wheel held): a Hertz-law first step, bracket,
- * then Illinois regula falsi (robust where a second contact appears: F_k jumps in slope). */
-static int wheel_height(pose *P, int k, double Wk, double tol)
+/* Hertz-law step of wheel k's height towards the load Wk from its current contact (N ~
+ * K_H delta^1.5: the penetration for Wk is delta (Wk / F)^(2/3)); 0.1 mm down when it does not
+ * touch. */
+static double hertz_step(const pose *P, int k, double Wk)
 {
-    double u0 = P->u[k], f0 = P->Fz[k] - Wk;
-    if (fabs(f0) <= tol) return BL_OK;
     const bl_contact_result *r = &P->wt->sd[k].res.res;
     int b = dominant(r);
-    double step = -2.5e-4;
-    if (b >= 0 && P->Fz[k] > 0) {
-        double d = r->c[b].delta, nz = fmax(0.2, r->c[b].n[2]);
-        step = -(d * pow(fmax(Wk, 1e-3 * P->wt->o.static_load) / P->Fz[k], 2.0 / 3.0) - d) / nz;
-        if (fabs(step) < 1e-12) step = f0 > 0 ? 1e-12 : -1e-12;
-    }
-    double u1 = u0 + step, f1 = 0;
+    if (b < 0 || !(P->Fz[k] > 0)) return -1e-4;
+    double d = r->c[b].delta, nz = fmax(0.2, r->c[b].n[2]);
+    double st = -(d * pow(fmax(Wk, 1e-3 * P->wt->o.static_load) / P->Fz[k], 2.0 / 3.0) - d) / nz;
+    return fmax(-5e-4, fmin(5e-4, st));
+}
+
+/* Height of wheel k where F_k = Wk (the other wheel held): Hertz-law steps until the root is
+ * bracketed, then Illinois regula falsi (robust where a second contact appears and the slope
+ * of F_k jumps). */
+static int wheel_height(pose *P, int k, double Wk, double tol)
+{
+    double u0 = P->u[k], f0 = P->Fz[k] - Wk, u1 = u0, f1 = f0;
+    if (fabs(f0) <= tol) return BL_OK;
     int st;
-    for (int it = 0; it < 60; it++) {              /* bracket */
+    for (int it = 0; it < 100; it++) {             /* bracket */
+        double step = hertz_step(P, k, Wk);
+        if (fabs(step) < 1e-13) step = f1 > 0 ? 1e-13 : -1e-13;
+        u0 = u1, f0 = f1;
+        u1 = u0 + step;
         P->u[k] = u1;
         if ((st = pose_eval(P))) return st;
         f1 = P->Fz[k] - Wk;
         if (fabs(f1) <= tol || f1 * f0 < 0) break;
-        u0 = u1, f0 = f1;
-        u1 += step, step *= 1.6;
-        if (fabs(step) > 2e-3) step = step > 0 ? 2e-3 : -2e-3;
     }
     if (fabs(f1) <= tol || f1 * f0 > 0) return BL_OK;
     int side = 0;
@@ -250,7 +290,9 @@ int bl_wheeltrack_statics(bl_wheeltrack *wt, bl_mbs *s, const double *q, double 
     bl_rotation_rpy(phi, yaw, 0, A);
     bl_wt_wheel_frame(A, Aw);
     double Om = wt->have_static ? wt->spin_eq : (V[0] * Aw[0] + V[1] * Aw[3]) / wt->o.r0;
+    wt->in_statics = 1;      /* intermediate poses may press far in: no force sanity check */
     int st = solve_pose(wt, R, yaw, V, q, &z, &phi, &Om, A);
+    wt->in_statics = 0;
     if (st) return st;
     /* the state: pose, no vertical/roll rates, spin of steady rolling */
     yq[2] = z;
