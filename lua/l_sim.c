@@ -173,18 +173,27 @@ static int cmp_str(const void *a, const void *b)
     return strcmp(*(const char *const *)a, *(const char *const *)b);
 }
 
-/* probe names sorted (deterministic order), their node slot appended to nb; leaves a table of
- * names on the stack (keeps the strings alive) and returns the count */
-static int collect_probes(lua_State *L, lsim_nodes *nb, int nnodes, const char ***names)
+/* a probe: a model node (n = 0, first = its slot) or a point at x along n path slots */
+typedef struct lprobe {
+    const char *name;
+    int first, n;
+    double x;
+} lprobe;
+
+/* probes = { name = { node = n } | { path = nodes | "right" | "left", x = d } }, sorted by name
+ * (deterministic order); node slots appended to nb.  Leaves a table on the stack that keeps the
+ * names alive; returns the count, the descriptions in *out (Lua-owned). */
+static int collect_probes(lua_State *L, lsim_nodes *nb, int nnodes, int rails[2][2], lprobe **out)
 {
     lua_newtable(L);
     int nt = lua_gettop(L), n = 0;
-    *names = NULL;
+    *out = NULL;
     if (lua_getfield(L, 1, "probes") == LUA_TNIL) {
         lua_pop(L, 1);
         return 0;
     }
-    if (!lua_istable(L, -1)) luaL_error(L, "%s: probes must be a table name = { node = n }", FN);
+    if (!lua_istable(L, -1))
+        luaL_error(L, "%s: probes must be a table name = { node = n } or { path =, x = }", FN);
     int pt = lua_gettop(L);
     lua_pushnil(L);
     while (lua_next(L, pt)) {
@@ -196,6 +205,8 @@ static int collect_probes(lua_State *L, lsim_nodes *nb, int nnodes, const char *
     }
     const char **nm = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *nm, 0);
     lua_rawseti(L, nt, n + 1);
+    lprobe *pr = lua_newuserdatauv(L, (size_t)(n + 1) * sizeof *pr, 0);
+    lua_rawseti(L, nt, n + 2);
     for (int i = 0; i < n; i++) {
         lua_rawgeti(L, nt, i + 1);
         nm[i] = lua_tostring(L, -1);
@@ -203,11 +214,35 @@ static int collect_probes(lua_State *L, lsim_nodes *nb, int nnodes, const char *
     }
     qsort(nm, (size_t)n, sizeof *nm, cmp_str);
     for (int i = 0; i < n; i++) {
-        char fn[96];
+        char fn[96], field[96];
         snprintf(fn, sizeof fn, "%s: probes.%s", FN, nm[i]);
         lua_getfield(L, pt, nm[i]);
-        static const char *const keys[] = { "node", NULL };
+        if (!lua_istable(L, -1))
+            luaL_error(L, "%s must be a table { node = n } or { path =, x = }", fn);
+        static const char *const keys[] = { "node", "path", "x", NULL };
         bl_lua_checkopts(L, -1, fn, keys);
+        pr[i].name = nm[i], pr[i].n = 0, pr[i].x = 0;
+        int tp = lua_getfield(L, -1, "path");
+        if (tp != LUA_TNIL) {                       /* a point along a path */
+            snprintf(field, sizeof field, "probes.%s.path", nm[i]);
+            if (tp == LUA_TSTRING) {
+                const char *r = lua_tostring(L, -1);
+                int sd = !strcmp(r, "right") ? 0 : !strcmp(r, "left") ? 1 : -1;
+                if (sd < 0 || rails[sd][1] < 2)
+                    luaL_error(L, "%s: %s = \"%s\": expected a list of nodes, or \"right\"/"
+                               "\"left\" with a layout or rails", FN, field, r);
+                pr[i].first = rails[sd][0], pr[i].n = rails[sd][1];
+            } else {
+                pr[i].first = nb->n;
+                add_nodes(L, nb, -1, field, nnodes);
+                pr[i].n = nb->n - pr[i].first;
+            }
+            lua_pop(L, 1);
+            pr[i].x = bl_lua_checknumber_field(L, lua_gettop(L), fn, "x");
+            lua_pop(L, 1);
+            continue;
+        }
+        lua_pop(L, 1);
         lua_getfield(L, -1, "node");
         int isint = lua_isinteger(L, -1);
         lua_Integer v = lua_tointeger(L, -1);
@@ -217,13 +252,13 @@ static int collect_probes(lua_State *L, lsim_nodes *nb, int nnodes, const char *
         lua_createtable(L, 1, 0);
         lua_pushinteger(L, v);
         lua_rawseti(L, -2, 1);
-        char field[96];
         snprintf(field, sizeof field, "probes.%s.node", nm[i]);
+        pr[i].first = nb->n;
         add_nodes(L, nb, -1, field, nnodes);
         lua_pop(L, 1);
     }
     lua_pop(L, 1);
-    *names = nm;
+    *out = pr;
     return n;
 }
 
@@ -246,7 +281,7 @@ static void run_opts(lua_State *L, lsim *u, double lead_speed, bl_sim_opts *o)
 
 /* method = "direct": Newmark on the full FE model (sim_direct.h), moving forces only */
 static int direct_new(lua_State *L, bl_model *model, const lsim_nodes *nb, bl_sim_load *lds,
-                      const int *lfirst, int nl, const char **pnames, int pfirst, int np)
+                      const int *lfirst, int nl, const lprobe *pr, int np)
 {
     bl_ctx *ctx = bl_lua_ctx(L);
     if (lua_getfield(L, 1, "wheelsets") != LUA_TNIL)
@@ -262,7 +297,8 @@ static int direct_new(lua_State *L, bl_model *model, const lsim_nodes *nb, bl_si
         if (bl_direct_add_load(u->d, &lds[k]) < 0) return bl_lua_fail(L, FN);
     }
     for (int i = 0; i < np; i++)
-        if (bl_direct_add_probe(u->d, pnames[i], nb->v[pfirst + i]) < 0) return bl_lua_fail(L, FN);
+        if (pr[i].n) luaL_error(L, "%s: probes.%s: points along a path need the modal run (give a node)", FN, pr[i].name);
+        else if (bl_direct_add_probe(u->d, pr[i].name, nb->v[pr[i].first]) < 0) return bl_lua_fail(L, FN);
     run_opts(L, u, nl ? lds[0].speed : 0, &u->o);
     if (!(u->o.dt > 0)) luaL_error(L, "%s: method = \"direct\" needs 'dt'", FN);
     return 1;
@@ -321,12 +357,11 @@ static int l_simulation(lua_State *L)
         }
     }
     lua_pop(L, 1);
-    const char **pnames = NULL;
-    int pfirst = nb.n;
-    int np = collect_probes(L, &nb, model->nnodes, &pnames);
-    /* the names table collect_probes left on the stack keeps the pnames strings alive */
+    lprobe *pr = NULL;
+    int np = collect_probes(L, &nb, model->nnodes, rails, &pr);
+    /* the table collect_probes left on the stack keeps the probe names alive */
     if (nb.n == 0) luaL_error(L, "%s: nothing to run: give loads, wheelsets or probes", FN);
-    if (direct) return direct_new(L, model, &nb, lds, lfirst, nl, pnames, pfirst, np);
+    if (direct) return direct_new(L, model, &nb, lds, lfirst, nl, pr, np);
     /* the adapter: rows of all these nodes in one pass */
     bl_modes_rows *rows = NULL;
     if (bl_modes_rows_from_model(ctx, modes, model, nb.v, nb.n, 0, &rows))
@@ -344,7 +379,15 @@ static int l_simulation(lua_State *L)
         if (st < 0) return bl_lua_fail(L, FN);
     }
     for (int i = 0; i < np; i++)
-        if (bl_sim_add_probe(u->s, pnames[i], pfirst + i) < 0) return bl_lua_fail(L, FN);
+        if (pr[i].n == 0) {
+            if (bl_sim_add_probe(u->s, pr[i].name, pr[i].first) < 0) return bl_lua_fail(L, FN);
+        } else {
+            int *slots = lua_newuserdatauv(L, (size_t)pr[i].n * sizeof(int), 0);
+            for (int j = 0; j < pr[i].n; j++) slots[j] = pr[i].first + j;
+            int st = bl_sim_add_probe_at(u->s, pr[i].name, slots, pr[i].n, pr[i].x);
+            lua_pop(L, 1);
+            if (st < 0) return bl_lua_fail(L, FN);
+        }
     if (bl_lua_sim_wheelsets(L, u, rails)) return bl_lua_fail(L, FN);
     bl_sim_opts o;
     run_opts(L, u, bl_sim_lead_speed(u->s), &o);

@@ -59,6 +59,7 @@ void bl_sim_free(bl_sim **ps)
     bl_free(c, s->el);
     for (int i = 0; i < s->nl; i++) bl_free(c, s->loads[i].path), bl_free(c, s->loads[i].scum);
     bl_free(c, s->loads);
+    for (int i = 0; i < s->np; i++) bl_free(c, s->probes[i].geo.path), bl_free(c, s->probes[i].geo.scum);
     bl_free(c, s->probes);
     bl_hist_free(&s->hist);
     bl_free(c, s->Qs);
@@ -101,16 +102,46 @@ static int grow(bl_ctx *c, void **p, int *cap, int n, size_t sz)
     return bl_grow(c, p, cap, n + 1, sz, "simulation objects");
 }
 
+/* the geometry of a path of track slots into L (path, scum, len); who names it in errors */
+static int path_init(bl_sim *s, sim_load *L, const int *path, int npath, const char *who)
+{
+    bl_ctx *c = s->ctx;
+    if (npath < 2) return bl_ctx_error(c, BL_EINVAL, "%s: needs at least 2 nodes", who);
+    for (int i = 0; i < npath; i++)
+        if (path[i] < 0 || path[i] >= s->rows->nnodes)
+            return bl_ctx_error(c, BL_EINVAL, "%s[%d]: slot %d out of range", who, i + 1, path[i]);
+    L->npath = npath;
+    L->path = bl_malloc(c, (size_t)npath * sizeof(int));
+    L->scum = bl_malloc(c, (size_t)npath * sizeof(double));
+    if (!L->path || !L->scum) {
+        bl_free(c, L->path), bl_free(c, L->scum);
+        L->path = NULL, L->scum = NULL;
+        return BL_ENOMEM;
+    }
+    memcpy(L->path, path, (size_t)npath * sizeof(int));
+    L->scum[0] = 0;
+    for (int i = 1; i < npath; i++) {
+        const double *a = s->rows->x + 3 * path[i - 1], *b = s->rows->x + 3 * path[i];
+        double d = sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
+                        (b[2] - a[2]) * (b[2] - a[2]));
+        if (!(d > 0)) {
+            bl_free(c, L->path), bl_free(c, L->scum);
+            L->path = NULL, L->scum = NULL;
+            return bl_ctx_error(c, BL_EINVAL, "%s[%d] and [%d] are at the same point (model nodes "
+                                "%d and %d)", who, i, i + 1, s->rows->node[path[i - 1]] + 1,
+                                s->rows->node[path[i]] + 1);
+        }
+        L->scum[i] = L->scum[i - 1] + d;
+    }
+    L->len = L->scum[npath - 1];
+    return 0;
+}
+
 int bl_sim_add_load(bl_sim *s, const bl_sim_load *l)
 {
     bl_ctx *c = s->ctx;
     int k = s->nl + 1;
     if (s->ready) return bl_ctx_error(c, BL_ESTATE, "loads[%d]: add loads before the run starts", k);
-    if (l->npath < 2) return bl_ctx_error(c, BL_EINVAL, "loads[%d].path: needs at least 2 nodes", k);
-    for (int i = 0; i < l->npath; i++)
-        if (l->path[i] < 0 || l->path[i] >= s->rows->nnodes)
-            return bl_ctx_error(c, BL_EINVAL, "loads[%d].path[%d]: slot %d out of range", k, i + 1,
-                                l->path[i]);
     if (!(l->speed >= 0) || !isfinite(l->speed))
         return bl_ctx_error(c, BL_EINVAL, "loads[%d].speed = %g must be >= 0", k, l->speed);
     if (!(l->mass >= 0) || !(l->osc_m >= 0) || !(l->osc_k >= 0) || !(l->osc_c >= 0) ||
@@ -124,29 +155,11 @@ int bl_sim_add_load(bl_sim *s, const bl_sim_load *l)
     sim_load *L = &s->loads[s->nl];
     memset(L, 0, sizeof *L);
     L->p = *l;
-    L->npath = l->npath;
-    L->path = bl_malloc(c, (size_t)l->npath * sizeof(int));
-    L->scum = bl_malloc(c, (size_t)l->npath * sizeof(double));
-    if (!L->path || !L->scum) {
-        bl_free(c, L->path), bl_free(c, L->scum);
-        return BL_ENOMEM;
-    }
-    memcpy(L->path, l->path, (size_t)l->npath * sizeof(int));
+    char who[48];
+    snprintf(who, sizeof who, "loads[%d].path", k);
+    int st = path_init(s, L, l->path, l->npath, who);
+    if (st) return st;
     L->p.path = L->path;
-    L->scum[0] = 0;
-    for (int i = 1; i < l->npath; i++) {
-        const double *a = s->rows->x + 3 * L->path[i - 1], *b = s->rows->x + 3 * L->path[i];
-        double d = sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
-                        (b[2] - a[2]) * (b[2] - a[2]));
-        if (!(d > 0)) {
-            bl_free(c, L->path), bl_free(c, L->scum);
-            return bl_ctx_error(c, BL_EINVAL, "loads[%d].path[%d] and [%d] are at the same point "
-                                "(model nodes %d and %d)", k, i, i + 1,
-                                s->rows->node[l->path[i - 1]] + 1, s->rows->node[l->path[i]] + 1);
-        }
-        L->scum[i] = L->scum[i - 1] + d;
-    }
-    L->len = L->scum[l->npath - 1];
     L->kc = l->kc > 0 ? l->kc : BL_SIM_KC_DEFAULT;
     double J[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, R[3] = { 0, 0, 0 };
     char nm[64];
@@ -179,8 +192,28 @@ int bl_sim_add_probe(bl_sim *s, const char *name, int slot)
                             "part of any element)", name, s->rows->node[slot] + 1);
     if (grow(s->ctx, (void **)&s->probes, &s->capp, s->np, sizeof *s->probes)) return BL_ENOMEM;
     sim_probe *p = &s->probes[s->np];
+    memset(p, 0, sizeof *p);
     snprintf(p->name, sizeof p->name, "%s", name);
     p->slot = slot;
+    return s->np++;
+}
+
+int bl_sim_add_probe_at(bl_sim *s, const char *name, const int *path, int npath, double x)
+{
+    if (grow(s->ctx, (void **)&s->probes, &s->capp, s->np, sizeof *s->probes)) return BL_ENOMEM;
+    sim_probe *p = &s->probes[s->np];
+    memset(p, 0, sizeof *p);
+    char who[96];
+    snprintf(who, sizeof who, "probes.%s.path", name);
+    int st = path_init(s, &p->geo, path, npath, who);
+    if (st) return st;
+    if (!(x >= 0 && x <= p->geo.len)) {
+        bl_free(s->ctx, p->geo.path), bl_free(s->ctx, p->geo.scum);
+        return bl_ctx_error(s->ctx, BL_EINVAL, "probes.%s.x = %g is not on its path (0 .. %g m)",
+                            name, x, p->geo.len);
+    }
+    snprintf(p->name, sizeof p->name, "%s", name);
+    p->slot = -1, p->x = x;
     return s->np++;
 }
 
@@ -479,6 +512,17 @@ static int record(bl_sim *s)
     bl_hist_set(h, s->col_t, s->mbs->t);
     int n = s->rows->ncols;
     for (int i = 0; i < s->np; i++) {
+        if (s->probes[i].slot < 0) {              /* a point on a path */
+            sim_contact c;
+            double u[3], ud[3], up[3];
+            sim_load_where(&s->probes[i].geo, s->rows, s->probes[i].x, &c);
+            sim_contact_field(s->rows, &c, q, qd, u, ud, up);
+            for (int d = 0; d < 3; d++) {
+                bl_hist_set(h, s->probes[i].col0 + d, u[d]);
+                bl_hist_set(h, s->probes[i].col0 + 3 + d, ud[d]);
+            }
+            continue;
+        }
         const double *p = s->rows->phi + 6 * (size_t)s->probes[i].slot * n;
         for (int d = 0; d < 3; d++) {
             double u = 0, v = 0;

@@ -80,6 +80,9 @@ int bl_sim_add_load(bl_sim *s, const bl_sim_load *l);
 /* Add a probe at track slot `slot` (node displacement/velocity histories
  * probes.<name>.ux uy uz vx vy vz). */
 int bl_sim_add_probe(bl_sim *s, const char *name, int slot);
+/* A probe at distance x [m] along a path of track slots (interpolated with the shape
+ * functions of the loads, sim_load.c): the rail displacement anywhere, not only at nodes. */
+int bl_sim_add_probe_at(bl_sim *s, const char *name, const int *path, int npath, double x);
 /* Add a force element (copied); returns its index or a status. */
 int bl_sim_add_element(bl_sim *s, const bl_sim_element *e);
 /* Access for force elements. */

@@ -38,7 +38,9 @@ typedef struct sim_eval {
 
 typedef struct sim_probe {
     char name[64];
-    int slot;
+    int slot;                /* a node, or -1: a point on `geo` at distance x */
+    sim_load geo;            /* path geometry (path, scum, len) of a point probe */
+    double x;
     int col0;
 } sim_probe;
 

@@ -74,7 +74,7 @@ T.raises(function() h:plot{ y = "probes.mid.uz", scale = 1e3, out = png } end, "
 local P = 2e4
 local rest = ballast.simulation{ model = m, modes = modes, progress = false, dt = 1e-4,
   loads = { { path = path, x0 = L / 2, oscillator = { m = 2000, k = 4e6, c = 1e4 }, g = 10 } },
-  probes = { mid = { node = mid } } }
+  probes = { mid = { node = mid }, at_mid = { path = path, x = L / 2 }, off = { path = path, x = 2.25 } } }
 T.near(rest:step(50), 50e-4, 1e-12, "step(50) returns the time")
 local st = rest:state()
 T.eq(#st.q, 16, "state: modal coordinates")
@@ -85,6 +85,15 @@ local hr = rest:history()
 T.near(hr.probes.mid.uz[1], exact, 5e-3, "static start: deflection under the weight of the oscillator")
 T.near(hr.probes.mid.uz[#hr.t], exact, 5e-3, "and it stays there (no drop transient)")
 T.abs(hr.loads[1].force[#hr.t], P, 1e-6 * P, "the rail carries the weight")
+-- probes between nodes: the deflection line of the beam, w(x) = P x (3 L^2 - 4 x^2) / (48 EI) +
+-- P x / (2 k G A) for x <= L/2 (Timoshenko & Gere), interpolated with the shape functions
+T.abs(hr.probes.at_mid.uz[1], hr.probes.mid.uz[1], 1e-12 * math.abs(exact), "a path probe at a node = the node probe")
+local xo = 2.25
+local wo = -P * xo * (3 * L ^ 2 - 4 * xo ^ 2) / (48 * E * I) - P * xo / (2 * 5 / 6 * G * A)
+T.near(hr.probes.off.uz[1], wo, 5e-3, "a path probe between nodes follows the deflection line")
+T.raises(function() ballast.simulation{ model = m, modes = modes, progress = false, t_end = 0.01,
+  loads = { { path = path, force = {0, 0, -1} } }, probes = { p = { path = path, x = 11 } } } end,
+  "probes%.p%.x = 11 is not on its path", "a path probe off its path")
 
 -- several loads share the track: the track is linear, so two forces give the sum of the two
 -- single runs (superposition), to round-off
