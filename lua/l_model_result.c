@@ -172,13 +172,14 @@ static const double *field_arg(lua_State *L, int idx, bl_model *m, const char *f
         luaL_error(L, "%s: displacement table has %d entries, the model %d nodes", fn,
                    (int)luaL_len(L, idx), m->nnodes);
     double *v = lua_newuserdatauv(L, (size_t)(m->nnodes ? m->nnodes : 1) * 6 * sizeof(double), 0);
+    memset(v, 0, (size_t)(m->nnodes ? m->nnodes : 1) * 6 * sizeof(double));
     for (int i = 0; i < m->nnodes; i++) {
+        char what[48];
+        snprintf(what, sizeof what, "displacement[%d]", i + 1);
         lua_geti(L, idx, i + 1);
-        for (int d = 0; d < 6; d++) {
-            lua_geti(L, -1, d + 1);
-            v[6 * i + d] = lua_isnumber(L, -1) ? lua_tonumber(L, -1) : 0.0;
-            lua_pop(L, 1);
-        }
+        /* {ux, uy, uz} or all six components; the missing rotations are 0 */
+        int k = lua_istable(L, -1) ? (int)luaL_len(L, -1) : 0;
+        bl_lua_checkvec(L, -1, fn, what, k < 3 ? 3 : k > 6 ? 6 : k, v + 6 * (size_t)i);
         lua_pop(L, 1);
     }
     return v;
@@ -189,30 +190,37 @@ static const double *field_arg(lua_State *L, int idx, bl_model *m, const char *f
 int bl_lua_model_stresses(lua_State *L)
 {
     static const char *const keys[] = {"part", NULL};
-    static const char *const names[] = {"sxx", "syy", "szz", "sxy", "syz", "szx",
-                                        "exx", "eyy", "ezz", "gxy", "gyz", "gzx"};
+    static const char *const names[] = {"sxx", "syy", "szz", "sxy", "syz", "szx", "exx",
+                                        "eyy", "ezz", "gxy", "gyz", "gzx", "vm",  "count"};
     const char *fn = "Model:stresses";
     bl_model *m = bl_lua_checkmodel(L, 1);
+    lua_settop(L, 3); /* field_arg pushes its scratch above the arguments */
     const double *u6 = field_arg(L, 2, m, fn);
     int part = -1;
-    if (!lua_isnoneornil(L, 3)) {
+    if (!lua_isnil(L, 3)) {
         bl_lua_checkopts(L, 3, fn, keys);
         const char *pn = bl_lua_optstring_field(L, 3, fn, "part", NULL);
         if (pn && (part = bl_model_find_part(m, pn)) < 0)
             luaL_error(L, "%s: field 'part': unknown part '%s'", fn, pn);
     }
-    bl_recovery *r;
-    if (bl_recovery_stress(m->ctx, m, u6, part, &r)) return bl_lua_fail(L, fn);
+    /* the result tables exist before the core recovery, filled without allocating after */
     lua_createtable(L, 0, 14);
+    int out = lua_gettop(L);
     for (int c = 0; c < 14; c++) {
         lua_createtable(L, m->nnodes, 0);
+        lua_setfield(L, out, names[c]);
+    }
+    bl_recovery *r;
+    if (bl_recovery_stress(m->ctx, m, u6, part, &r)) return bl_lua_fail(L, fn);
+    for (int c = 0; c < 14; c++) {
+        lua_getfield(L, out, names[c]);
         for (int i = 0; i < m->nnodes; i++) {
             double v = c < 6 ? r->sig_node[6 * i + c] : c < 12 ? r->eps_node[6 * i + c - 6]
                      : c == 12 ? r->vm_node[i] : r->count[i];
             lua_pushnumber(L, v);
-            lua_seti(L, -2, i + 1);
+            lua_rawseti(L, -2, i + 1);
         }
-        lua_setfield(L, -2, c < 12 ? names[c] : c == 12 ? "vm" : "count");
+        lua_pop(L, 1);
     }
     bl_recovery_free(m->ctx, &r);
     return 1;

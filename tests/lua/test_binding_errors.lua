@@ -45,6 +45,17 @@ T.raises(function() modes:participation("w", m) end,
 T.raises(function() m:count("hex20") end, "Model:count: the element type is \"hex20\"", "element type")
 local res = m:solve_static()
 T.raises(function() res:field("uq") end, "StaticResult:field: the component is \"uq\"", "component")
+T.raises(function() m:stresses({ { 0, 0, 0 } }) end, "Model:stresses: displacement table has 1 entries",
+  "stresses: short table")
+local u = {}
+for i = 1, 9 do u[i] = { 0, 0, 1e-3 * i } end
+T.check(m:stresses(u).count ~= nil, "stresses of a per-node {ux, uy, uz} table")
+u[4] = { 0, 0 }
+T.raises(function() m:stresses(u) end, "Model:stresses: displacement%[4%] must have 3 entries, got 2",
+  "stresses: short entry")
+u[4] = 7
+T.raises(function() m:stresses(u) end, "Model:stresses: displacement%[4%] must be a table of 3 numbers, got number",
+  "stresses: entry not a table")
 T.raises(function() res:max(3) end, "StaticResult:max: the component must be a string, got number",
   "component type")
 
