@@ -11,6 +11,8 @@
  *                                           C += c [N N^T, -N; -N^T, 1]
  * (the c v N' terms: the damper sees the total rate of the moving point, w' = dw/ds).
  * Checks: mid-span deflection and vehicle displacement histories within 2 % of their peak;
+ * the moving mass on its stiff contact spring against the classical RIGID-contact moving mass
+ * (M + m N N^T, 2 m v N N'^T, m v^2 N N''^T; Fryba 1972 ch. 6), also by Newmark, within 2 %;
  * a vehicle standing at mid-span (speed 0) starts in static equilibrium: deflection = the
  * Euler-Bernoulli P L^3 / (48 EI) (0.5 %, modal truncation) and no drift (1e-6); the energy
  * balance closes (1e-3 of the work).  Ctrl-C (the context's interrupt flag) stops a run
@@ -52,6 +54,76 @@ static void dense(const cholmod_sparse *S, double *A, int n, int ld)
     for (int j = 0; j < n; j++)
         for (int p = cp[j]; p < cp[j + 1]; p++) A[ri[p] * ld + j] = A[j * ld + ri[p]] = x[p];
 }
+
+/* N'' (d2/ds2) at s */
+static void shape_vec2(const sbeam *b, const bl_dofmap *d, double s, double *Npp)
+{
+    memset(Npp, 0, (size_t)d->neq * sizeof(double));
+    if (s < 0 || s > b->L) return;
+    int nel = b->nn - 1;
+    double le = b->L / nel;
+    int e = (int)(s / le);
+    if (e >= nel) e = nel - 1;
+    double xi = (s - e * le) / le;
+    double D2[4] = { (-6 + 12 * xi) / (le * le), (-4 + 6 * xi) / le, (6 - 12 * xi) / (le * le),
+                     (6 * xi - 2) / le };
+    int na = b->nodes[e], nb = b->nodes[e + 1];
+    int eq[4] = { d->eq[6 * na + 2], d->eq[6 * na + 4], d->eq[6 * nb + 2], d->eq[6 * nb + 4] };
+    double sg[4] = { 1, -1, 1, -1 };
+    for (int i = 0; i < 4; i++)
+        if (eq[i] >= 0) Npp[eq[i]] += sg[i] * D2[i];
+}
+
+/* The classical moving mass with RIGID contact (the mass follows the beam point w_c = N^T u):
+ *   (M + m N N^T) u'' + 2 m v N N'^T u' + (K + m v^2 N N''^T) u = -m g N
+ * (the mass's acceleration d2w_c/dt2 = N^T u'' + 2 v N'^T u' + v^2 N''^T u; Fryba 1972 ch. 6,
+ * Lou, Dai & Zeng, J. Sound Vib. 2005), by Newmark from rest at s = 0.  Mid-span samples. */
+static void newmark_rigid(const sbeam *b, double m, double v, double g, double dt, int nsteps,
+                          int every, double *out_w)
+{
+    const bl_dofmap *d = b->a->dof;
+    int n = d->neq;
+    double *K0 = calloc((size_t)n * n, sizeof(double)), *M0 = calloc((size_t)n * n, sizeof(double));
+    double *A = malloc((size_t)n * n * sizeof(double)), *Mt = malloc((size_t)n * n * sizeof(double));
+    double *Ct = malloc((size_t)n * n * sizeof(double)), *Kt = malloc((size_t)n * n * sizeof(double));
+    double *X = calloc(n, sizeof(double)), *V = calloc(n, sizeof(double)), *Ac = calloc(n, sizeof(double));
+    double *r = malloc(n * sizeof(double)), *N = malloc(n * sizeof(double)), *Np = malloc(n * sizeof(double));
+    double *Npp = malloc(n * sizeof(double));
+    int *piv = malloc(n * sizeof(int));
+    dense(b->a->K, K0, n, n);
+    dense(b->a->M, M0, n, n);
+    double a0 = 4 / (dt * dt), a1 = 2 / dt, a2 = 4 / dt;
+    int mid = d->eq[6 * b->nodes[b->nn / 2] + 2], k = 0;
+    out_w[k++] = 0;
+    for (int s = 1; s <= nsteps; s++) {
+        double sp = v * s * dt;
+        shape_vec(b, d, sp, N, Np);
+        shape_vec2(b, d, sp, Npp);
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                Mt[i * n + j] = M0[i * n + j] + m * N[i] * N[j];
+                Ct[i * n + j] = 2 * m * v * N[i] * Np[j];
+                Kt[i * n + j] = K0[i * n + j] + m * v * v * N[i] * Npp[j];
+            }
+        for (int i = 0; i < n * n; i++) A[i] = Kt[i] + a0 * Mt[i] + a1 * Ct[i];
+        for (int i = 0; i < n; i++) {
+            double acc = -m * g * N[i];
+            for (int j = 0; j < n; j++)
+                acc += Mt[i * n + j] * (a0 * X[j] + a2 * V[j] + Ac[j]) + Ct[i * n + j] * (a1 * X[j] + V[j]);
+            r[i] = acc;
+        }
+        LAPACKE_dgesv(LAPACK_ROW_MAJOR, n, 1, A, n, piv, r, 1);
+        for (int i = 0; i < n; i++) {
+            double an = a0 * (r[i] - X[i]) - a2 * V[i] - Ac[i];
+            V[i] += 0.5 * dt * (Ac[i] + an);
+            Ac[i] = an, X[i] = r[i];
+        }
+        if (s % every == 0) out_w[k++] = X[mid];
+    }
+    free(K0), free(M0), free(A), free(Mt), free(Ct), free(Kt), free(X), free(V), free(Ac), free(r);
+    free(N), free(Np), free(Npp), free(piv);
+}
+
 
 /* Newmark run from the static start at s = x0; returns samples of (mid-span uz, z) */
 static void newmark(const sbeam *b, const veh *V, double x0, double dt, int nsteps, int every,
@@ -214,6 +286,18 @@ int main(void)
            b.a->dof->neq, b.md->ncols, w1 / (2 * M_PI), vcr, b.mu * b.L);
     veh mass = { 0, 5000, 1e9, 0, 0.3 * vcr, 9.81 };
     run(&b, "moving mass (5000 kg on kc = 1e9 N/m)", &mass, 0, b.L / mass.v, 2e-5);
+    {
+        /* the contact spring against the rigid-contact moving mass (classical formulation) */
+        double dt = 2e-5, T = b.L / mass.v;
+        int nsteps = (int)(T / dt + 0.5), every = 20, ns = nsteps / every + 1;
+        double *wr = calloc(ns, sizeof(double)), *wm = calloc(ns, sizeof(double));
+        double *zm = calloc(ns, sizeof(double)), wst = 0;
+        newmark_rigid(&b, mass.m, mass.v, mass.g, dt, nsteps, every, wr);
+        modal(&b, &mass, 0, dt, nsteps, every, wm, zm, &wst);
+        printf("moving mass, contact spring kc = 1e9 N/m vs rigid contact (Newmark):\n");
+        compare("mid-span uz", wm, wr, ns, 0.02);
+        free(wr), free(wm), free(zm);
+    }
     double ks = 5000 * pow(2 * M_PI * 3, 2), cs = 2 * 0.1 * sqrt(ks * 5000);
     veh osc = { 1, 5000, ks, cs, 0.3 * vcr, 9.81 };
     run(&b, "moving oscillator (5000 kg, 3 Hz, 10 %)", &osc, 0, b.L / osc.v, 1e-4);
