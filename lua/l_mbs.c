@@ -2,8 +2,9 @@
  * l_mbs.c -- Lua binding of the multibody core (core/mbs/mbs.h): ballast.system{} returning a
  * ballast.System, the parameter/marker helpers shared with l_mbs_build.c (which holds the
  * methods that add rigid and FFR bodies, joints and drivers, force elements and the Table II
- * wheelset), and the methods to step, run (progress bar, Ctrl-C), read the state, energies,
- * multipliers and histories.  Documented in docs/api/mbs.md.
+ * wheelset), and the methods to step, run (the loop and its history are core's bl_mbs_run,
+ * run.h: this file translates the arguments and the history), read the state, energies and
+ * multipliers.  Documented in docs/api/mbs.md.
  *
  * Conventions: bodies are numbered as in C (ground = 0, then 1, 2, ... in creation order,
  * names accepted too); joints, modes and FFR nodes are 1-based here, 0-based in C.  Joint
