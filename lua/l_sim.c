@@ -132,17 +132,7 @@ static void read_load(lua_State *L, int li, int k, lsim_nodes *nb, int nnodes, i
     }
     lua_pop(L, 1);
     if (ld->npath < 2) luaL_error(L, "%s: %s needs at least 2 nodes", FN, field);
-    if (lua_getfield(L, li, "force") != LUA_TNIL) {
-        if (!lua_istable(L, -1) || luaL_len(L, -1) != 3)
-            luaL_error(L, "%s: field 'force' must be {fx, fy, fz} [N]", fn);
-        for (int d = 0; d < 3; d++) {
-            lua_geti(L, -1, d + 1);
-            if (!lua_isnumber(L, -1)) luaL_error(L, "%s: field 'force'[%d] must be a number", fn, d + 1);
-            ld->force[d] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-    }
-    lua_pop(L, 1);
+    bl_lua_vec_field(L, li, fn, "force", 3, ld->force); /* {fx, fy, fz} [N] */
     ld->speed = bl_lua_optnumber_field(L, li, fn, "speed", 0);
     ld->x0 = bl_lua_optnumber_field(L, li, fn, "x0", 0);
     ld->mass = bl_lua_optnumber_field(L, li, fn, "mass", 0);
@@ -529,12 +519,6 @@ static int m_history(lua_State *L)
     return 1;
 }
 
-static void push_vec(lua_State *L, const double *v, int n)
-{
-    lua_createtable(L, n, 0);
-    for (int i = 0; i < n; i++) lua_pushnumber(L, v[i]), lua_rawseti(L, -2, i + 1);
-}
-
 /* sim:state() -> { t, q, qdot, energy = {...}, loads = { {x, u, force, z_mass, z_osc} } } */
 static int m_state(lua_State *L)
 {
@@ -547,9 +531,9 @@ static int m_state(lua_State *L)
     lua_setfield(L, -2, "t");
     lua_pushnumber(L, bl_sim_step_size(s));
     lua_setfield(L, -2, "dt");
-    push_vec(L, q, n);
+    bl_lua_pushvec(L, q, n);
     lua_setfield(L, -2, "q");
-    push_vec(L, qd, n);
+    bl_lua_pushvec(L, qd, n);
     lua_setfield(L, -2, "qdot");
     double e[4];
     bl_sim_energy(s, &e[0], &e[1], &e[2], &e[3]);
@@ -562,8 +546,8 @@ static int m_state(lua_State *L)
     for (int k = 0; bl_sim_load_state(s, k, &x, uu, f, &zu, &zs) == 0; k++) {
         lua_newtable(L);
         lua_pushnumber(L, x), lua_setfield(L, -2, "x");
-        push_vec(L, uu, 3), lua_setfield(L, -2, "u");
-        push_vec(L, f, 3), lua_setfield(L, -2, "force");
+        bl_lua_pushvec(L, uu, 3), lua_setfield(L, -2, "u");
+        bl_lua_pushvec(L, f, 3), lua_setfield(L, -2, "force");
         lua_pushnumber(L, zu), lua_setfield(L, -2, "z_mass");
         lua_pushnumber(L, zs), lua_setfield(L, -2, "z_osc");
         lua_rawseti(L, -2, k + 1);
