@@ -125,12 +125,15 @@ const bl_wheeltrack_event *bl_wheeltrack_events(const bl_wheeltrack *wt, int *n)
 void bl_wheeltrack_event_text(const bl_wheeltrack *wt, const bl_wheeltrack_event *e,
                               char *buf, size_t n);
 
-/* Time step from the linearized contact frequency at the current state (after the static
- * start): per wheel in contact k = dN/ddelta = 1.5 N / delta, the wheel's mass (half the
- * wheelset) against the rail's modal mass at the contact, stiff modes as static compliance
- * in series (docs/theory/wheeltrack.md).  dt_rec = T/40 (accuracy), dt_max = the measured
- * stability bound of the explicit coupling (ABM4).  Either output may be NULL.  *omega_c
- * (may be NULL) the contact frequency [rad/s].  Error when no wheel is in contact. */
+/* Time step from the linearized contact frequency, after the static start: per wheel in
+ * contact k = dN/ddelta = 1.5 N / delta, the wheel's mass (half the wheelset) against the
+ * rail's modal mass at the contact, stiff modes as static compliance in series -- at the
+ * contact and at every node and element middle of the flexible rail (the wheel will pass
+ * them).  dt_max = min(0.3 / omega_c, the step where the stiff-mode loop gain reaches 0.5,
+ * 0.5 / creep damping rate), measured bounds of the explicit ABM4 coupling; dt_rec =
+ * min(T_c / 40, dt_max / 2) (docs/theory/wheeltrack.md sec. 5).  Either output may be NULL.
+ * *omega_c (may be NULL): the highest contact frequency [rad/s].  Error when no wheel is in
+ * contact. */
 int bl_wheeltrack_dt(bl_wheeltrack *wt, bl_mbs *s, double *dt_rec, double *dt_max,
                      double *omega_c);
 /* 0: dt <= dt_rec; 1 (warning, message in ctx): dt_rec < dt <= dt_max; BL_EINVAL: dt >
