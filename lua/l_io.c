@@ -114,22 +114,20 @@ static int read_field(lua_State *L, int tidx, const char *fn, const char *name, 
                    ncomp);
     double *v = lua_newuserdatauv(L, (size_t)(n ? n : 1) * (size_t)ncomp * sizeof(double), 0);
     for (int i = 0; i < n; i++) {
-        int t = lua_geti(L, tidx, i + 1), ok = 0;
+        char ename[96];
+        snprintf(ename, sizeof ename, "field '%s'[%d]", name, i + 1);
+        int t = lua_geti(L, tidx, i + 1);
         if (t == LUA_TNUMBER && ncomp == 1) {
             v[i] = lua_tonumber(L, -1);
-            ok = isfinite(v[i]);
-        } else if (t == LUA_TTABLE && (int)luaL_len(L, -1) == ncomp) {
-            ok = 1;
-            for (int c = 0; c < ncomp && ok; c++) {
-                lua_geti(L, -1, c + 1);
-                v[(size_t)i * ncomp + c] = lua_tonumberx(L, -1, &ok);
-                ok = ok && isfinite(v[(size_t)i * ncomp + c]);
-                lua_pop(L, 1);
-            }
+            if (!isfinite(v[i]))
+                luaL_error(L, "%s: %s must be a finite number, got %s", fn, ename,
+                           lua_tostring(L, -1));
+        } else if (ncomp == 1 && t != LUA_TTABLE) {
+            luaL_error(L, "%s: %s must be a number (as entry 1), got %s", fn, ename,
+                       luaL_typename(L, -1));
+        } else {
+            bl_lua_checkvec(L, -1, fn, ename, ncomp, v + (size_t)i * ncomp); /* as entry 1 */
         }
-        if (!ok)
-            luaL_error(L, "%s: field '%s': %s %d must be %s of finite numbers", fn, name, what,
-                       i + 1, ncomp == 1 ? "a number (as entry 1) or a table" : "a table");
         lua_pop(L, 1);
     }
     *out = v;

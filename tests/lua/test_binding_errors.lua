@@ -87,6 +87,23 @@ T.raises(function() sys:flexible{ omega = { 10, 20 }, damping = { 0.1 } } end,
 T.raises(function() sys:flexible{ omega = { 10 }, nodes = { { 0, 0 } }, shapes = { { 1 }, { 0 }, { 0 } } } end,
   "System:flexible: field 'nodes'%[1%] must have 3 entries, got 2", "mbs matrix row")
 
+-- ballast.write_vtu: per-node fields in scratch, a bad entry after the first ones
+local nn = 9
+local uf = {}
+for i = 1, nn do uf[i] = { 0, 0, i } end
+uf[5] = { 0, 0 }
+local vtu = T.tmp("binding_errors.vtu")
+T.raises(function() ballast.write_vtu(m, vtu, { fields = { u = uf } }) end,
+  "ballast.write_vtu: field 'u'%[5%] must have 3 entries, got 2", "vtu field entry")
+uf[5] = { 0, 0, 0 / 0 }
+T.raises(function() ballast.write_vtu(m, vtu, { fields = { u = uf } }) end,
+  "field 'u'%[5%]%[3%] must be a finite number", "vtu field NaN")
+local pf = {}
+for i = 1, nn do pf[i] = i end
+pf[2] = "x"
+T.raises(function() ballast.write_vtu(m, vtu, { fields = { phi = pf } }) end,
+  "field 'phi'%[2%] must be a number %(as entry 1%), got string", "vtu scalar entry")
+
 -- System:run: probe markers in scratch, then a bad probe
 local b = sys:rigid{ mass = 1, inertia = { 1, 1, 1 } }
 T.raises(function() sys:run{ t_end = 0.01, progress = false, probes = { { body = b }, { body = 7 } } } end,
