@@ -13,7 +13,10 @@
  *     1e-3 of the energy that moves (work + dissipation + kinetic exchange);
  *  4. a wheelset standing on the track stays in its static state (no drop transient);
  *  5. the recorded pitch is the unwrapped rolling rotation (V T / r); a wheelset off the rails
- *     and bad rail slots are clear errors.
+ *     and bad rail slots are clear errors;
+ *  6. the same passage as two moving masses of core/sim (sim_load.c: its own Hermite path
+ *     interpolation and a linear contact spring k = 1.5 N / delta, no ECFA): the rail
+ *     deflection history at mid-track agrees to 1 % of its peak (measured 0.11 %).
  */
 #include <math.h>
 #include <stdio.h>
@@ -157,7 +160,50 @@ int main(void)
     double rr = bl_wheeltrack_result(wt, BL_WT_RIGHT)->rolling_radius;
     printf("pitch: %.5f rad turned, V T / r = %.5f rad\n", turn, 30 * 0.15 / rr);
     ASSERT_NEAR(turn, 30 * 0.15 / rr, 2e-3);
+
+    /* 6. the same passage as two moving masses of core/sim (half the wheelset each on a
+     * linear contact spring k = 1.5 N / delta, the sim's own path interpolation, no ECFA):
+     * the rail deflection history at mid-track agrees (an independent load mapping) */
+    int nrow = h->nrow, cN0 = bl_hist_find(h, "wheelsets.1.contact.right.N");
+    int cd0 = bl_hist_find(h, "wheelsets.1.contact.right.delta");
+    double *u1 = bl_malloc(ctx, (size_t)nrow * sizeof(double));
+    for (int r = 0; r < nrow; r++) u1[r] = h->col[cu][r];
+    double kc = 1.5 * h->col[cN0][0] / h->col[cd0][0];
     bl_sim_free(&s);
+    {
+        int nd[2 * NN];
+        for (int k = 0; k < 2; k++)
+            for (int i = 0; i < NN; i++) nd[k * NN + i] = t.node[k][i];
+        bl_modes_rows *rw = NULL;
+        bl_modes_rows_extract(ctx, t.md, t.dm, t.m->x, nd, 2 * NN, 0, &rw);
+        bl_sim_new(ctx, rw, &s);
+        int path[2][NN];
+        for (int k = 0; k < 2; k++) {
+            for (int i = 0; i < NN; i++) path[k][i] = k * NN + i;
+            bl_sim_load L;
+            memset(&L, 0, sizeof L);
+            L.npath = NN, L.path = path[k], L.x0 = 0.6, L.speed = 30, L.mass = 784, L.kc = kc;
+            L.force[2] = -(0.5 * W - 784 * 9.81), L.g = 9.81;
+            ASSERT_TRUE(bl_sim_add_load(s, &L) >= 0);
+        }
+        bl_sim_add_probe(s, "mid", NN / 2);
+        ASSERT_EQ_INT(bl_sim_init(s, &so), 0);
+        ASSERT_EQ_INT(bl_sim_run(s, 0.15), 0);
+        const bl_hist *h2 = bl_sim_history(s);
+        int cu2 = bl_hist_find(h2, "probes.mid.uz");
+        double emax = 0, pk = 0;
+        for (int r = 0; r < nrow && r < h2->nrow; r++) {
+            emax = fmax(emax, fabs(u1[r] - h2->col[cu2][r]));
+            pk = fmax(pk, fabs(h2->col[cu2][r]));
+        }
+        printf("moving masses (k_c = %.3g N/m): rail uz at mid, max |wheelset - masses| %.3g m "
+               "of peak %.4g m (%.2f %%), rows %d / %d\n", kc, emax, pk, 100 * emax / pk, nrow,
+               h2->nrow);
+        ASSERT_EQ_INT(h2->nrow, nrow);
+        ASSERT_TRUE(emax <= 0.01 * pk);     /* measured 0.11 % */
+        bl_sim_free(&s);
+    }
+    bl_free(ctx, u1);
 
     /* a wheelset off the rails: the run does not start, the message says which wheel */
     int nodes[2 * NN];
