@@ -160,11 +160,14 @@ static bl_profile *check_profile(lua_State *L, int idx)
 struct bl_profile *bl_lua_checkprofile(lua_State *L, int idx) { return check_profile(L, idx); }
 
 /* Push a new Profile userdata owning p. */
-static void push_profile(lua_State *L, bl_profile *p)
+/* Push an empty ballast.Profile for the core to fill (&u->p): it exists before the profile,
+ * so nothing leaks if a Lua call raises (out of memory) once the profile is made. */
+static lprofile *new_profile(lua_State *L)
 {
     lprofile *u = lua_newuserdatauv(L, sizeof *u, 0);
-    u->p = p;
+    u->p = NULL;
     luaL_setmetatable(L, PROFILE_T);
+    return u;
 }
 
 static int profile_gc(lua_State *L)
@@ -317,7 +320,6 @@ static int l_profile(lua_State *L)
 {
     const char *fn = "ballast.contact.profile";
     bl_ctx *ctx = bl_lua_ctx(L);
-    bl_profile *p = NULL;
     if (lua_type(L, 1) == LUA_TSTRING) {
         static const char *const keys[] = {"unit", "mirror_y", "smooth", "kind", NULL};
         bl_profile_opts o;
@@ -331,8 +333,8 @@ static int l_profile(lua_State *L)
                 o.kind = bl_lua_optenum_field(L, 2, fn, "kind", kinds, 0);
             lua_pop(L, 1);
         }
-        if (bl_profile_read(ctx, lua_tostring(L, 1), &o, &p)) return bl_lua_fail(L, fn);
-        push_profile(L, p);
+        lprofile *u = new_profile(L);
+        if (bl_profile_read(ctx, lua_tostring(L, 1), &o, &u->p)) return bl_lua_fail(L, fn);
         return 1;
     }
     static const char *const keys[] = {"points", "kind", "smooth", "name", NULL};
@@ -349,9 +351,9 @@ static int l_profile(lua_State *L)
     double *yz = rows + 2 * (size_t)n;
     bl_lua_checkmatrix(L, -2, fn, "points", n, 2, rows);
     for (int i = 0; i < n; i++) yz[i] = rows[2 * i], yz[n + i] = rows[2 * i + 1];
-    if (bl_profile_from_points(ctx, n, yz, yz + n, smooth, kind, name, &p))
+    lprofile *u = new_profile(L);
+    if (bl_profile_from_points(ctx, n, yz, yz + n, smooth, kind, name, &u->p))
         return bl_lua_fail(L, fn);
-    push_profile(L, p);
     return 1;
 }
 
@@ -373,9 +375,8 @@ static int l_wheel_profile(lua_State *L)
     w.tip_radius = num(L, fn, "tip_radius", w.tip_radius, 0);
     w.flange_thickness = num(L, fn, "flange_thickness", w.flange_thickness, 0);
     w.field_width = num(L, fn, "field_width", w.field_width, 0);
-    bl_profile *p;
-    if (bl_profile_wheel(bl_lua_ctx(L), &w, &p)) return bl_lua_fail(L, fn);
-    push_profile(L, p);
+    lprofile *u = new_profile(L);
+    if (bl_profile_wheel(bl_lua_ctx(L), &w, &u->p)) return bl_lua_fail(L, fn);
     return 1;
 }
 
@@ -397,13 +398,9 @@ static int l_rail_profile(lua_State *L)
     r.depth = num(L, fn, "depth", r.depth, 0);
     double cant = num(L, fn, "cant", 0, 0);
     bl_ctx *ctx = bl_lua_ctx(L);
-    bl_profile *p;
-    if (bl_profile_rail(ctx, &r, &p)) return bl_lua_fail(L, fn);
-    if (cant != 0 && bl_profile_rotate(p, atan(cant), 0, 0)) {
-        bl_profile_free(&p);
-        return bl_lua_fail(L, fn);
-    }
-    push_profile(L, p);
+    lprofile *u = new_profile(L);
+    if (bl_profile_rail(ctx, &r, &u->p)) return bl_lua_fail(L, fn);
+    if (cant != 0 && bl_profile_rotate(u->p, atan(cant), 0, 0)) return bl_lua_fail(L, fn);
     return 1;
 }
 
