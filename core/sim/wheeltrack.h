@@ -86,7 +86,7 @@ void bl_wheeltrack_free(bl_wheeltrack **wt);
 int bl_wheeltrack_statics(bl_wheeltrack *wt, bl_mbs *s, const double *q, double *Q);
 
 /* The whole static start of n elements sharing one track body: iterates statics and the
- * modal static solve q = (Q + Qextra) / omega^2 to convergence (relative 1e-10), writes q
+ * modal static solve q = (Q + Qextra) / omega^2 to convergence (relative 1e-9), writes q
  * (rates 0) into s->y and calls bl_mbs_state_changed.  Qextra: other static modal loads on
  * the track (may be NULL).  Errors: as statics; a track mode with omega = 0. */
 int bl_wheeltrack_equilibrium(bl_wheeltrack **wt, int n, bl_mbs *s, const double *Qextra);
