@@ -91,7 +91,9 @@ struct bl_model;
 struct bl_model *bl_lua_checkmodel(lua_State *L, int idx);
 void bl_lua_open_model(lua_State *L);     /* ballast.model, Model, Selection, StaticResult (l_model.c) */
 void bl_lua_open_io(lua_State *L);        /* ballast.import (with options), write_vtu, write_pvd (l_io.c) */
-void bl_lua_pushmodel(lua_State *L, struct bl_model *m);  /* push, Lua takes ownership */
+/* push an empty ballast.Model and return its slot for the core to fill (Lua owns what it
+ * holds: a raise after the core made the model leaks nothing) */
+struct bl_model **bl_lua_newmodel(lua_State *L);
 void bl_lua_model_addmethod(lua_State *L, const char *name, lua_CFunction fn); /* Model:name */
 void bl_lua_open_mbs(lua_State *L);       /* ballast.system, ballast.System (l_mbs.c) */
 /* the bl_modes of the ballast.Modes at idx (borrowed; raises a type error naming it) */

@@ -77,9 +77,9 @@ static int l_import(lua_State *L)
         /* default "condensed" for both formats; "global" reproduces ccx C3D8I frequencies */
         incompat = bl_lua_optenum_field(L, 2, fn, "incompatible", inc, BL_INCOMPAT_CONDENSED);
     }
-    bl_model *m = bl_model_new(bl_lua_ctx(L));
+    bl_ctx *ctx = bl_lua_ctx(L);
+    bl_model **pm = bl_lua_newmodel(L), *m = *pm = bl_model_new(ctx); /* owned by Lua */
     if (!m) return bl_lua_fail(L, fn);
-    bl_lua_pushmodel(L, m);                      /* owned by Lua: freed by GC on error */
     int model = lua_gettop(L);
     if (opts) {
         if (lua_getfield(L, 2, "materials") != LUA_TNIL)

@@ -46,12 +46,13 @@ static int model_gc(lua_State *L)
 
 static void model_class(lua_State *L);
 
-void bl_lua_pushmodel(lua_State *L, struct bl_model *m)
+struct bl_model **bl_lua_newmodel(lua_State *L)
 {
     model_class(L);
     lmodel *u = lua_newuserdatauv(L, sizeof *u, 0);
-    u->m = m;
+    u->m = NULL;
     luaL_setmetatable(L, MODEL_T);
+    return &u->m;
 }
 
 static int l_model_new(lua_State *L)
@@ -73,13 +74,13 @@ static int l_model_new(lua_State *L)
             luaL_error(L, "ballast.model: field 'beam_solid_scale' must be > 0");
         incompat = bl_lua_optenum_field(L, 1, "ballast.model", "incompatible", inc, 0);
     }
-    bl_model *m = bl_model_new(bl_lua_ctx(L));
+    bl_ctx *ctx = bl_lua_ctx(L);
+    bl_model **pm = bl_lua_newmodel(L), *m = *pm = bl_model_new(ctx);
     if (!m) return bl_lua_fail(L, "ballast.model");
     m->merge_tol = tol;
     m->beam_solid = mode;
     m->beam_solid_scale = scale;
     m->incompatible_dofs = incompat;
-    bl_lua_pushmodel(L, m);
     return 1;
 }
 
