@@ -1,6 +1,6 @@
 -- wheelset_run.lua: the README's main job -- a coupled run.  The dissertation's
 -- verification track (Table I) with the suspended wheelset of Table II (1568 kg + 100 kN axle
--- load) running at 30 m/s from the rigid rail onto the flexible track and off again: modes
+-- load) running at 30 m/s from the rigid rail onto the flexible track and over it: modes
 -- with static corrections at the rail nodes, the wheelset/track coupling through wheel/rail
 -- contact on both rails (ECFA search, Hertz normal force, Shen-Hedrick-Elkins creep), the
 -- run starting in static equilibrium.  Writes the histories (CSV), plots of the rail
@@ -39,11 +39,17 @@ local function rail_node_at(x)
 end
 local probes = { sleeper = { node = rail_node_at(xs) }, span = { node = rail_node_at(xspan) } }
 
-local x0 = -1.0                                   -- 1 m before the flexible track, on the rigid rail
+-- From 1 m before the flexible track (on the rigid rail) to 1 m before its end: the track
+-- model clamps the rail where the rigid section begins (x = 0 and x = length, as the seed's
+-- APDL model), and running onto that clamp the dip under the wheel vanishes within one rail
+-- element; with no contact damping the wheel then bounces on the rigid rail at the Hertz
+-- contact frequency (~140 Hz, docs/theory/wheeltrack.md) -- the physics of that boundary,
+-- not of the track, so the run stops short of it.
+local x0 = -1.0
 local sim = ballast.simulation{
   model = model, modes = modes, layout = layout,
   wheelsets = { { x0 = x0, speed = speed, axle_load = axle_load } },   -- Table II preset
-  probes = probes, distance = layout.length + 2, every = 2e-4 }
+  probes = probes, distance = layout.length, every = 2e-4 }
 
 -- run until the axle is above the middle sleeper, take a picture, run to the end
 local t_mid = (xs - x0) / speed
