@@ -208,14 +208,27 @@ int bl_modal_enrich_work(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
         goto out;
     }
     for (int j = 0; j < nd; j++) Y[dofs[j] + (size_t)j * n] = 1.0;
-    if ((st = bl_modal_solve_rhs(w, Y, Y, nd)) != 0) goto out;   /* u = (K - sigma M)^{-1} e */
+    /* u = (K - sigma M)^{-1} e, POST_BLK columns per solve: CHOLMOD's solve workspaces grow
+     * to the widest block, and n x nd of them would double the peak memory */
+    for (int j0 = 0; j0 < nd && !st; j0 += POST_BLK) {
+        int k = nd - j0 < POST_BLK ? nd - j0 : POST_BLK;
+        st = bl_modal_solve_rhs(w, Y + (size_t)j0 * n, Y + (size_t)j0 * n, k);
+    }
+    if (st) goto out;
     for (int pass = 0; pass < 2 && !st; pass++) st = enrich_orth(w, m->phi, nm, Y, nd, H);
     if (!st) st = enrich_basis(w, Y, nd, Q, &ne);
+    bl_free(w->ctx, Y);   /* Q holds the basis now */
+    Y = NULL;
     if (!st && ne == 0)
         st = bl_ctx_error(w->ctx, BL_EINVAL, "modal enrich: the %d static-correction vectors "
                           "lie in the span of the modes (nothing to add)", nd);
     if (!st) st = enrich_orth(w, m->phi, nm, Q, ne, H);
     if (!st) st = enrich_rr(w, K, Q, ne, mu);
+    /* the n x nd scratch (Gram products) is not needed by the packing, which allocates the
+     * new n x (nm + ne) basis: release it first (bl_modal_work_block regrows it on demand) */
+    bl_free(w->ctx, w->Z);
+    w->Z = NULL;
+    w->zcols = 0;
     if (!st) st = enrich_pack(w, mp, Q, mu, ne);
 out:
     bl_free(w->ctx, Y);
