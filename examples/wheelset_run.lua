@@ -88,7 +88,9 @@ print(string.format("static wheel load %.1f kN; at the start N right/left = %.1f
                     W / 2e3, ws.contact.right.N[1] / 1e3, ws.contact.left.N[1] / 1e3))
 print(string.format("rail above sleeper %d: peak %.3f mm at x = %.2f m (FE static solve, same loads: %.3f mm)",
                     mid, -pk * 1e3, ws.x[pk_at], -w_static * 1e3))
-print(string.format("contact force on the flexible track: %.1f .. %.1f kN", Nmin / 1e3, Nmax / 1e3))
+print(string.format("contact force on the flexible track: %.1f .. %.1f kN (%+.0f %% / %+.0f %% of the static wheel load:\n"
+                    .. "  the wheel enters from the clamped rigid rail and passes sleepers; the rail follows the force)",
+                    Nmin / 1e3, Nmax / 1e3, (Nmin / (W / 2) - 1) * 100, (Nmax / (W / 2) - 1) * 100))
 
 -- plots against the wheel position
 local px, us, up, nr, nl = {}, {}, {}, {}, {}
