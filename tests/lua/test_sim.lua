@@ -111,6 +111,18 @@ for i = 1, #u12 do
 end
 T.check(umax > 0 and dmax <= 1e-9 * umax, "two loads = the sum of the single runs (" .. dmax / umax .. ")")
 
+-- rails = { right = ... } for any model: path = "right" follows them
+local ur = run_loads{ { path = path, force = {0, 0, -1e4}, speed = 20 } }
+local hrl = ballast.simulation{ model = m, modes = modes, progress = false, rails = { right = path },
+  loads = { { path = "right", force = {0, 0, -1e4}, speed = 20 } }, t_end = 0.3, dt = 1e-4, every = 1e-2,
+  probes = { mid = { node = mid } } }:run()
+T.abs(hrl.probes.mid.uz[#hrl.t], ur[#ur], 1e-15, "path = \"right\" with rails = {...} is the same run")
+T.raises(function() ballast.simulation{ model = m, modes = modes, rails = { right = path }, layout = { rails = {} },
+  loads = { { path = path, force = {0, 0, -1} } }, t_end = 0.01 } end, "give 'layout' or 'rails', not both",
+  "layout and rails")
+T.raises(function() ballast.simulation{ model = m, modes = modes, t_end = 0.01,
+  loads = { { path = "left", force = {0, 0, -1} } } } end, "loads%[1%]%.path = \"left\"", "a rail path without rails")
+
 -- bad input names the field
 local function sim_of(t)
   local base = { model = m, modes = modes, progress = false, t_end = 0.01,
