@@ -265,7 +265,8 @@ static void run_opts(lua_State *L, lsim *u, double lead_speed, bl_sim_opts *o)
     u->t_end = t_end;
     memset(o, 0, sizeof *o);
     o->dt = bl_lua_optnumber_field(L, 1, FN, "dt", 0);
-    o->every = bl_lua_optnumber_field(L, 1, FN, "every", 0);
+    /* default sampling 0.1 ms (every step when dt is larger): a 1e-5 s run keeps a tenth */
+    o->every = bl_lua_optnumber_field(L, 1, FN, "every", 1e-4);
     o->quiet = !bl_lua_optboolean_field(L, 1, FN, "progress", 1);
 }
 
