@@ -10,6 +10,7 @@
  *   oscillator m, k, c on the rail point:   K += k [N N^T, -N; -N^T, 1] + c v [N N'^T, 0; -N'^T, 0]
  *                                           C += c [N N^T, -N; -N^T, 1]
  * (the c v N' terms: the damper sees the total rate of the moving point, w' = dw/ds).
+ *   both (oscillator on an unsprung mass on its contact spring): the two-DOF vehicle
  * Checks: mid-span deflection and vehicle displacement histories within 2 % of their peak;
  * the moving mass on its stiff contact spring against the classical RIGID-contact moving mass
  * (M + m N N^T, 2 m v N N'^T, m v^2 N N''^T; Fryba 1972 ch. 6), also by Newmark, within 2 %;
@@ -23,8 +24,10 @@
 #include "test_sim_beam.h"
 
 typedef struct veh {
-    int kind;                /* 0 mass on contact spring, 1 oscillator on the rail */
+    int kind;                /* 0 mass on contact spring, 1 oscillator on the rail, 2 oscillator
+                                on an unsprung mass mu on the contact spring kc */
     double m, k, c, v, g;
+    double mu, kc;           /* kind 2 */
 } veh;
 
 /* N and N' (d/ds) at distance s along the beam (planar DOF: uz, ry) */
@@ -196,6 +199,64 @@ static void newmark(const sbeam *b, const veh *V, double x0, double dt, int nste
     free(Np), free(piv);
 }
 
+/* Two vehicle DOF (kind 2): unsprung mass mu on the contact spring kc at the rail point, the
+ * sprung mass m on k, c above it; X = (u, z_u, z_s):
+ *   K += kc [N N^T, -N, 0; -N^T, 1, 0; 0, 0, 0] + k [0; ., 1, -1; ., -1, 1],  C = c [same k pattern]
+ * Newmark from the static solution at s = x0 (K X = F). */
+static void newmark2(const sbeam *b, const veh *V, double x0, double dt, int nsteps, int every,
+                     double *out_w, double *out_z)
+{
+    const bl_dofmap *d = b->a->dof;
+    int n = d->neq, nt = n + 2, iu = n, is = n + 1;
+    double *K0 = calloc((size_t)nt * nt, sizeof(double)), *M = calloc((size_t)nt * nt, sizeof(double));
+    double *K = malloc((size_t)nt * nt * sizeof(double)), *C = calloc((size_t)nt * nt, sizeof(double));
+    double *A = malloc((size_t)nt * nt * sizeof(double));
+    double *X = calloc(nt, sizeof(double)), *Vv = calloc(nt, sizeof(double)), *Ac = calloc(nt, sizeof(double));
+    double *r = malloc(nt * sizeof(double)), *N = malloc(n * sizeof(double)), *Np = malloc(n * sizeof(double));
+    int *piv = malloc(nt * sizeof(int));
+    dense(b->a->K, K0, n, nt);
+    dense(b->a->M, M, n, nt);
+    M[iu * nt + iu] = V->mu, M[is * nt + is] = V->m;
+    K0[iu * nt + iu] += V->k, K0[is * nt + is] += V->k, K0[iu * nt + is] -= V->k, K0[is * nt + iu] -= V->k;
+    C[iu * nt + iu] += V->c, C[is * nt + is] += V->c, C[iu * nt + is] -= V->c, C[is * nt + iu] -= V->c;
+    double F[2] = { -V->mu * V->g, -V->m * V->g };
+    for (int s = 0; s <= nsteps; s++) {
+        double t = s * dt;
+        memcpy(K, K0, (size_t)nt * nt * sizeof(double));
+        shape_vec(b, d, x0 + V->v * t, N, Np);
+        for (int i = 0; i < n; i++) {
+            for (int j = 0; j < n; j++) K[i * nt + j] += V->kc * N[i] * N[j];
+            K[i * nt + iu] -= V->kc * N[i], K[iu * nt + i] -= V->kc * N[i];
+        }
+        K[iu * nt + iu] += V->kc;
+        if (s == 0) {                              /* static start */
+            memcpy(A, K, (size_t)nt * nt * sizeof(double));
+            memset(X, 0, nt * sizeof(double));
+            X[iu] = F[0], X[is] = F[1];
+            LAPACKE_dgesv(LAPACK_ROW_MAJOR, nt, 1, A, nt, piv, X, 1);
+            out_w[0] = X[d->eq[6 * b->nodes[b->nn / 2] + 2]], out_z[0] = X[is];
+            continue;
+        }
+        double a0 = 4 / (dt * dt), a1 = 2 / dt, a2 = 4 / dt;
+        for (int i = 0; i < nt * nt; i++) A[i] = K[i] + a0 * M[i] + a1 * C[i];
+        for (int i = 0; i < nt; i++) {
+            double acc = i == iu ? F[0] : i == is ? F[1] : 0;
+            for (int j = 0; j < nt; j++)
+                acc += M[i * nt + j] * (a0 * X[j] + a2 * Vv[j] + Ac[j]) + C[i * nt + j] * (a1 * X[j] + Vv[j]);
+            r[i] = acc;
+        }
+        LAPACKE_dgesv(LAPACK_ROW_MAJOR, nt, 1, A, nt, piv, r, 1);
+        for (int i = 0; i < nt; i++) {
+            double an = a0 * (r[i] - X[i]) - a2 * Vv[i] - Ac[i];
+            Vv[i] += 0.5 * dt * (Ac[i] + an);
+            Ac[i] = an, X[i] = r[i];
+        }
+        if (s % every == 0) out_w[s / every] = X[d->eq[6 * b->nodes[b->nn / 2] + 2]], out_z[s / every] = X[is];
+    }
+    free(K0), free(M), free(K), free(C), free(A), free(X), free(Vv), free(Ac), free(r), free(N);
+    free(Np), free(piv);
+}
+
 /* the same with core/sim; fills the same samples and checks the energy balance */
 static void modal(sbeam *b, const veh *V, double x0, double dt, int nsteps, int every,
                   double *out_w, double *out_z, double *wstat)
@@ -211,6 +272,7 @@ static void modal(sbeam *b, const veh *V, double x0, double dt, int nsteps, int 
     ld.npath = b->nn, ld.path = path, ld.speed = V->v, ld.x0 = x0, ld.g = V->g;
     if (V->kind == 0) ld.mass = V->m, ld.kc = V->k;
     else ld.osc_m = V->m, ld.osc_k = V->k, ld.osc_c = V->c;
+    if (V->kind == 2) ld.mass = V->mu, ld.kc = V->kc;
     ASSERT_TRUE(bl_sim_add_load(s, &ld) >= 0);
     ASSERT_TRUE(bl_sim_add_probe(s, "mid", b->nn / 2) >= 0);
     bl_sim_opts o = { 0 };
@@ -258,7 +320,8 @@ static void run(sbeam *b, const char *name, const veh *V, double x0, double T, d
     double *w1 = calloc(ns, sizeof(double)), *z1 = calloc(ns, sizeof(double));
     double *w2 = calloc(ns, sizeof(double)), *z2 = calloc(ns, sizeof(double)), wst = 0;
     printf("%s, v = %.2f m/s, x0 = %.2f m, %d steps of %.2e s\n", name, V->v, x0, nsteps, dt);
-    newmark(b, V, x0, dt, nsteps, every, w2, z2);
+    if (V->kind == 2) newmark2(b, V, x0, dt, nsteps, every, w2, z2);
+    else newmark(b, V, x0, dt, nsteps, every, w2, z2);
     modal(b, V, x0, dt, nsteps, every, w1, z1, &wst);
     if (V->v > 0) {
         compare("mid-span uz", w1, w2, ns, 0.02);
@@ -284,7 +347,7 @@ int main(void)
     double w1 = (M_PI / b.L) * (M_PI / b.L) * sqrt(b.EI / b.mu), vcr = w1 * b.L / M_PI;
     printf("beam: %d free DOF, %d modes, f1 = %.3f Hz, v_cr = %.2f m/s, mass %.0f kg\n",
            b.a->dof->neq, b.md->ncols, w1 / (2 * M_PI), vcr, b.mu * b.L);
-    veh mass = { 0, 5000, 1e9, 0, 0.3 * vcr, 9.81 };
+    veh mass = { 0, 5000, 1e9, 0, 0.3 * vcr, 9.81, 0, 0 };
     run(&b, "moving mass (5000 kg on kc = 1e9 N/m)", &mass, 0, b.L / mass.v, 2e-5);
     {
         /* the contact spring against the rigid-contact moving mass (classical formulation) */
@@ -299,11 +362,14 @@ int main(void)
         free(wr), free(wm), free(zm);
     }
     double ks = 5000 * pow(2 * M_PI * 3, 2), cs = 2 * 0.1 * sqrt(ks * 5000);
-    veh osc = { 1, 5000, ks, cs, 0.3 * vcr, 9.81 };
+    veh osc = { 1, 5000, ks, cs, 0.3 * vcr, 9.81, 0, 0 };
     run(&b, "moving oscillator (5000 kg, 3 Hz, 10 %)", &osc, 0, b.L / osc.v, 1e-4);
     veh osc2 = osc;
     osc2.v = 0.7 * vcr;
     run(&b, "moving oscillator, fast", &osc2, 0, b.L / osc2.v, 1e-4);
+    veh two = osc;
+    two.kind = 2, two.mu = 1000, two.kc = 1e9, two.v = 0.5 * vcr;
+    run(&b, "two-DOF vehicle (1000 kg unsprung on 1e9 N/m + 5000 kg on 3 Hz)", &two, 0, b.L / two.v, 2e-5);
     veh rest = osc;
     rest.v = 0;
     run(&b, "oscillator at rest at mid-span", &rest, b.L / 2, 0.2, 1e-4);
