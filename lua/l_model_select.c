@@ -46,20 +46,26 @@ static lsel *push_sel(lua_State *L, int model_idx, const int *items, int n, int 
     return s;
 }
 
+/* (model, items, n, is_el) -> the selection; run under lua_pcall by the function below */
+static int push_sel_protected(lua_State *L)
+{
+    push_sel(L, 1, lua_touserdata(L, 2), (int)lua_tointeger(L, 3), lua_toboolean(L, 4));
+    return 1;
+}
+
 void bl_lua_model_push_selection(lua_State *L, int model_idx, bl_model *m, int *items, int n,
                                  int is_el)
 {
-    lsel *s = lua_newuserdatauv(L, sizeof *s, 1);
-    s->n = 0;
-    s->is_el = is_el;
-    s->items = malloc((size_t)(n > 0 ? n : 1) * sizeof(int));
-    if (s->items && n > 0) memcpy(s->items, items, (size_t)n * sizeof(int));
+    /* the copy is made under lua_pcall: items (the core's) is freed whatever happens */
+    model_idx = lua_absindex(L, model_idx);
+    lua_pushcfunction(L, push_sel_protected);
+    lua_pushvalue(L, model_idx);
+    lua_pushlightuserdata(L, items);
+    lua_pushinteger(L, n);
+    lua_pushboolean(L, is_el);
+    int st = lua_pcall(L, 4, 1, 0);
     bl_free(m->ctx, items);
-    luaL_setmetatable(L, SEL_T);
-    if (!s->items) luaL_error(L, "ballast.Selection: out of memory");
-    s->n = n;
-    lua_pushvalue(L, model_idx < 0 ? model_idx - 1 : model_idx);
-    lua_setiuservalue(L, -2, 1);
+    if (st != LUA_OK) lua_error(L);
 }
 
 /* A node/element list given as a Selection, a 1-based index, a table of indices or a set
