@@ -6,8 +6,8 @@
 -- computes its modes with static corrections at the rail nodes (so the basis reproduces the
 -- rail's static deflection under a wheel: Model:modal's truncation check), saves them and
 -- exports .vtu files.  The output folder is created.
--- Default resolution gives the seed's size (~66 000 nodes, 182 396 DOF; the .modes size is
--- printed at the end, run time and peak memory are stated in docs/guide.md);
+-- Default resolution gives the seed's size (65 995 nodes, 182 396 DOF; measured: 5.4 min
+-- wall, 3.3 GB peak memory, an 832 MB .modes file, whose size is printed at the end);
 -- BALLAST_SMALL=1 a coarse one.
 --   ballast examples/bridge_approach.lua [outdir]
 local bridge = require "ballast.bridge"
@@ -45,7 +45,7 @@ for _, slab in ipairs{ "none", "rectangular", "inclined" } do
     x[k] = layout.rails.right.x[k]
     uz[k] = select(3, r:u(i)) * 1e3
   end
-  lines[#lines + 1] = { x = x, y = uz, label = slab .. " slab" }
+  lines[#lines + 1] = { x = x, y = uz, label = slab == "none" and "no slab" or slab .. " slab" }
   model:export(out .. "/bridge_" .. slab .. "_static.vtu", { result = r })
   if slab == "inclined" then
     ballast.render{ model = model, field = "part", outlines = true, size = size,

@@ -50,6 +50,7 @@ end
 local tmp = T.tmp("guide_examples")
 os.execute("rm -rf '" .. tmp .. "'")
 local pictures = {
+  wheelset_run = { "wheelset_run_rail.png", "wheelset_run_contact.png", "wheelset_run_track.png" },
   verification_track = { "verification_track_static.png", "verification_track_rail.png",
                          "verification_track_mode1.png" },
   quickstart = { "quickstart_deflection.png", "quickstart_rail.png" },
