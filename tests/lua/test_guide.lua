@@ -88,6 +88,9 @@ local w = tonumber(out:match("rail deflection under the wheel: ([%d%.]+) mm"))
 T.check(w and w > 0.05 and w < 5, "a plausible rail deflection: " .. tostring(w))
 T.check(out:find("static flexibility captured at the rail: 100.0 %", 1, true), "corrections capture 100 %")
 T.check(out:find("\n20\n", 1, true) or out:match("\n20$"), "the modes reload (#again = 20)")
+local n0, nw = out:match("wheel load at the start: ([%d%.]+) kN %(weight %+ axle load over two wheels: ([%d%.]+) kN%)")
+T.check(n0 and math.abs(tonumber(n0) - tonumber(nw)) < 0.5,
+        "the wheelset starts in static equilibrium: " .. tostring(n0) .. " vs " .. tostring(nw))
 local files = {}
 local all = table.concat(blocks, "\n")
 for p in all:gmatch('out = "([^"]+)"') do files[#files + 1] = p end
