@@ -14,6 +14,7 @@
 #include "bl_lua.h"
 #include "io.h"
 #include "modal.h"
+#include "modal_run.h"
 #include "modal_truncation.h"
 #include "modes.h"
 
@@ -120,20 +121,6 @@ static void enrich_parse(lua_State *L, int idx, int nnodes, int **nodes, int *nn
     lua_remove(L, -2); /* the nodes field */
 }
 
-/* Free equation numbers of the selected node DOFs (constrained/absent ones skipped). */
-static int *enrich_eqs(const bl_assembly *a, const int *nodes, int nn, int dmask, int *ne)
-{
-    int *eq = malloc(sizeof(int) * (size_t)(6 * nn + 1)), nd = 0;
-    for (int i = 0; eq && i < nn; i++)
-        for (int d = 0; d < 6; d++)
-            if ((dmask >> d) & 1) {
-                int e = a->dof->eq[6 * nodes[i] + d];
-                if (e >= 0) eq[nd++] = e;
-            }
-    *ne = nd;
-    return eq;
-}
-
 /* Parse Model:modal options into o (ranges, shift, block...).  Returns 1 if damping given. */
 static void modal_opts(lua_State *L, bl_modal_opts *o)
 {
@@ -162,37 +149,31 @@ static void modal_opts(lua_State *L, bl_modal_opts *o)
     o->sturm = bl_lua_optboolean_field(L, 2, fn, "sturm", 1);
 }
 
-/* Parsed damping option: kind 0 none, 1 uniform, 2 per-mode, 3 Rayleigh(alpha, beta),
- * 4 materials' C diagonal ("rayleigh"), 5 full projection ("full"). */
-typedef struct ldamp {
-    int kind, n;
-    double zeta, alpha, beta;
-    double *z;   /* malloc'd per-mode list */
-} ldamp;
-
-/* damping = zeta | {z1, z2, ...} | {alpha=, beta=} | "rayleigh" | "full" (no allocation
- * of core objects yet, so Lua errors are safe) */
-static void damping_parse(lua_State *L, ldamp *d)
+/* damping = zeta | {z1, z2, ...} | {alpha=, beta=} | "rayleigh" | "full" into o (no
+ * allocation of core objects yet, so Lua errors are safe; a per-mode list is Lua-owned
+ * scratch left on the stack) */
+static void damping_parse(lua_State *L, bl_modal_run_opts *o)
 {
-    memset(d, 0, sizeof *d);
+    o->damping = BL_MODAL_DAMP_NONE;
     int t = lua_getfield(L, 2, "damping");
     if (t == LUA_TNUMBER) {
-        d->kind = 1;
-        d->zeta = lua_tonumber(L, -1);
+        o->damping = BL_MODAL_DAMP_UNIFORM;
+        o->zeta = lua_tonumber(L, -1);
     } else if (t == LUA_TSTRING) {
         static const char *const kinds[] = {"rayleigh", "full", NULL};
-        d->kind = 4 + bl_lua_checkenum(L, -1, "Model:modal", "field 'damping'", kinds);
+        o->damping = BL_MODAL_DAMP_MATERIALS +
+                     bl_lua_checkenum(L, -1, "Model:modal", "field 'damping'", kinds);
     } else if (t == LUA_TTABLE && lua_getfield(L, -1, "alpha") != LUA_TNIL) {
         static const char *const rk[] = {"alpha", "beta", NULL};
         lua_pop(L, 1);
         bl_lua_checkopts(L, -1, "Model:modal damping", rk);
-        d->kind = 3;
-        d->alpha = bl_lua_checknumber_field(L, -1, "Model:modal damping", "alpha");
-        d->beta = bl_lua_optnumber_field(L, -1, "Model:modal damping", "beta", 0);
+        o->damping = BL_MODAL_DAMP_RAYLEIGH;
+        o->alpha = bl_lua_checknumber_field(L, -1, "Model:modal damping", "alpha");
+        o->beta = bl_lua_optnumber_field(L, -1, "Model:modal damping", "beta", 0);
     } else if (t == LUA_TTABLE) {
         lua_pop(L, 1);
-        d->kind = 2;
-        d->z = bl_lua_checkarray(L, -1, "Model:modal", "field 'damping'", 0, &d->n);
+        o->damping = BL_MODAL_DAMP_PERMODE;
+        o->z = bl_lua_checkarray(L, -1, "Model:modal", "field 'damping'", 0, &o->nz);
         lua_insert(L, -2); /* Lua-owned scratch, kept below the damping field popped below */
     } else if (t != LUA_TNIL)
         luaL_error(L, "Model:modal: damping must be a number, a list, {alpha=, beta=}, "
@@ -200,132 +181,15 @@ static void damping_parse(lua_State *L, ldamp *d)
     lua_pop(L, 1);
 }
 
-static int damping_apply(const ldamp *d, bl_assembly *a, bl_modes *m)
-{
-    int st = 0;
-    if (d->kind == 1) st = bl_modes_damping_uniform(m, d->zeta);
-    else if (d->kind == 2) st = bl_modes_damping_permode(m, d->z, d->n);
-    else if (d->kind == 3) st = bl_modes_damping_rayleigh(m, d->alpha, d->beta);
-    else if (d->kind >= 4) {
-        st = bl_assembly_build(a, BL_ASM_C);
-        if (!st) st = bl_modal_damping_project(a->ctx, &a->cc, a->C, m);
-        if (!st && d->kind == 4) {   /* proportional: keep the diagonal only */
-            bl_free(a->ctx, m->cfull);
-            m->cfull = NULL;
-        }
-    }
-    return st;
-}
-
-/* ---- modal-truncation check (core/modal/modal_truncation.c) --------------------------- */
-
-#define TRUNC_RAIL_MAX 64   /* rail nodes sampled (evenly along the set) */
-
-typedef struct ltrunc {
-    int nf, has_loads;      /* patterns; the first is the model's loads when has_loads */
-    int *node;              /* per pattern: rail node (0-based), -1 for the loads */
-    double *F;              /* neq x nf */
-    double *out;            /* 3 nf: ratio, static, modal compliance */
-} ltrunc;
-
-static void trunc_free(ltrunc *t)
-{
-    free(t->node), free(t->F), free(t->out);
-    memset(t, 0, sizeof *t);
-}
-
-/* Does the model carry loads (nodal or gravity)? */
-static int model_has_loads(const bl_model *m)
-{
-    if (m->gravity[0] != 0 || m->gravity[1] != 0 || m->gravity[2] != 0) return 1;
-    for (size_t i = 0; i < 6 * (size_t)m->nnodes; i++)
-        if (m->load[i] != 0) return 1;
-    return 0;
-}
-
-/* Load patterns: the assembled loads (if any) and unit vertical (uz) loads at up to
- * TRUNC_RAIL_MAX nodes of the node set "rail" (the track builders' flexible rails). */
-static int trunc_patterns(bl_assembly *a, const bl_model *m, ltrunc *t)
-{
-    int n = a->dof->neq, st = 0, is = bl_model_find_set(m, "rail", 0), nr = 0, *rn = NULL;
-    memset(t, 0, sizeof *t);
-    t->has_loads = model_has_loads(m);
-    if (t->has_loads && (st = bl_assembly_build(a, BL_ASM_F)) != 0) return st;
-    if (is >= 0) {
-        const bl_set *rs = &m->set[is];
-        int want = rs->n < TRUNC_RAIL_MAX ? rs->n : TRUNC_RAIL_MAX;
-        rn = malloc(sizeof(int) * (size_t)(want > 0 ? want : 1));
-        for (int k = 0; rn && k < want; k++) {
-            int node = rs->items[want > 1 ? (int)((long)k * (rs->n - 1) / (want - 1)) : 0];
-            if (a->dof->eq[6 * node + 2] >= 0) rn[nr++] = node;
-        }
-    }
-    t->nf = t->has_loads + nr;
-    if (t->nf == 0) {
-        free(rn);
-        return BL_OK;
-    }
-    t->node = malloc(sizeof(int) * (size_t)t->nf);
-    t->F = calloc((size_t)n * t->nf, sizeof(double));
-    t->out = malloc(sizeof(double) * 3 * (size_t)t->nf);
-    if (!t->node || !t->F || !t->out || (nr && !rn)) {
-        free(rn);
-        trunc_free(t);
-        return bl_ctx_error(a->ctx, BL_ENOMEM, "modal truncation check: out of memory");
-    }
-    if (t->has_loads) {
-        t->node[0] = -1;
-        memcpy(t->F, a->f, sizeof(double) * (size_t)n);
-    }
-    for (int k = 0; k < nr; k++) {
-        int j = t->has_loads + k;
-        t->node[j] = rn[k];
-        t->F[(size_t)j * n + a->dof->eq[6 * rn[k] + 2]] = 1.0;
-    }
-    for (int i = 0; i < 3 * t->nf; i++) t->out[i] = NAN;
-    free(rn);
-    return BL_OK;
-}
-
-/* The warning for a captured share below BL_MODAL_TRUNCATION_WARN (empty when fine). */
-static void trunc_warning(const ltrunc *t, const bl_modes *m, int worst, char *buf, size_t len)
-{
-    buf[0] = 0;
-    if (worst < 0 || !(t->out[3 * worst] < BL_MODAL_TRUNCATION_WARN)) return;
-    char where[96];
-    int loads = t->node[worst] < 0;
-    if (loads) snprintf(where, sizeof where, "under the model's loads");
-    else snprintf(where, sizeof where, "at rail node %d (uz)", t->node[worst] + 1);
-    snprintf(buf, len, "Model:modal: warning: the %d modes%s (up to %.4g Hz) capture only "
-             "%.1f %% of the static flexibility %s, so dynamic displacements there come out "
-             "too small; add static corrections at the %s nodes, e.g. model:modal{ count = "
-             "%d, enrich = { nodes = %s } }, or compute more modes (figures in "
-             "modes.truncation; check = false skips the check)",
-             m->nmodes, m->nenrich ? " and static corrections" : "",
-             m->nmodes ? m->freq[m->nmodes - 1] : 0.0, 100 * t->out[3 * worst], where,
-             loads ? "loaded" : "rail", m->nmodes,
-             loads ? "<the loaded nodes>, dofs = { <the loaded directions> }"
-                   : "model:select{ set = \"rail\" }");
-}
+/* ---- modal-truncation check (core/modal/modal_run.c, modal_truncation.c) ------------ */
 
 /* modes.truncation = { captured =, loads = {captured, static, modal}, rail = {captured,
  * mean, node, nodes}, warning = } as the user value of the Modes at idx; warns on stderr. */
-static void trunc_publish(lua_State *L, int idx, const ltrunc *t, const bl_modes *m)
+static void trunc_publish(lua_State *L, int idx, const bl_modal_truncation_report *t)
 {
-    int worst = -1, nrail = 0, wrail = -1;
-    double mean = 0;
-    for (int k = 0; k < t->nf; k++) {
-        double r = t->out[3 * k];
-        if (isnan(r)) return;   /* shifted solve: no static flexibility to compare with */
-        if (worst < 0 || r < t->out[3 * worst]) worst = k;
-        if (t->node[k] >= 0) {
-            nrail++, mean += r;
-            if (wrail < 0 || r < t->out[3 * wrail]) wrail = k;
-        }
-    }
-    if (worst < 0) return;
+    if (t->worst < 0) return;   /* no patterns, or a shifted solve */
     lua_createtable(L, 0, 4);
-    lua_pushnumber(L, t->out[3 * worst]);
+    lua_pushnumber(L, t->out[3 * t->worst]);
     lua_setfield(L, -2, "captured");
     if (t->has_loads) {
         lua_createtable(L, 0, 3);
@@ -334,20 +198,18 @@ static void trunc_publish(lua_State *L, int idx, const ltrunc *t, const bl_modes
         lua_pushnumber(L, t->out[2]), lua_setfield(L, -2, "modal");
         lua_setfield(L, -2, "loads");
     }
-    if (nrail) {
+    if (t->nrail) {
         lua_createtable(L, 0, 4);
-        lua_pushnumber(L, t->out[3 * wrail]), lua_setfield(L, -2, "captured");
-        lua_pushnumber(L, mean / nrail), lua_setfield(L, -2, "mean");
-        lua_pushinteger(L, t->node[wrail] + 1), lua_setfield(L, -2, "node");
-        lua_pushinteger(L, nrail), lua_setfield(L, -2, "nodes");
+        lua_pushnumber(L, t->out[3 * t->wrail]), lua_setfield(L, -2, "captured");
+        lua_pushnumber(L, t->mean), lua_setfield(L, -2, "mean");
+        lua_pushinteger(L, t->node[t->wrail] + 1), lua_setfield(L, -2, "node");
+        lua_pushinteger(L, t->nrail), lua_setfield(L, -2, "nodes");
         lua_setfield(L, -2, "rail");
     }
-    char msg[768];
-    trunc_warning(t, m, worst, msg, sizeof msg);
-    if (msg[0]) {
-        lua_pushstring(L, msg);
+    if (t->warning[0]) {
+        lua_pushstring(L, t->warning);
         lua_setfield(L, -2, "warning");
-        fprintf(stderr, "%s\n", msg);
+        fprintf(stderr, "%s\n", t->warning);
     }
     lua_setiuservalue(L, idx, 1);
 }
@@ -366,44 +228,26 @@ static int m_modal(lua_State *L)
     }
     bl_lua_checkopts(L, 2, fn, keys);
     bl_ctx *ctx = bl_lua_ctx(L);
-    bl_modal_opts o;
-    modal_opts(L, &o);
-    int check = bl_lua_optboolean_field(L, 2, fn, "check", 1);   /* before any allocation */
-    ldamp dmp;
+    bl_modal_run_opts o;
+    memset(&o, 0, sizeof o);
+    modal_opts(L, &o.solve);
+    o.check = bl_lua_optboolean_field(L, 2, fn, "check", 1);   /* before any allocation */
     int *enodes = NULL, enn = 0, emask = 0;
     if (lua_getfield(L, 2, "enrich") != LUA_TNIL) {
         enrich_parse(L, -1, model->nnodes, &enodes, &enn, &emask);
         lua_remove(L, -2); /* the enrich table; the node scratch stays */
     } else
         lua_pop(L, 1);
-    damping_parse(L, &dmp);
-    bl_assembly *a = NULL;
-    lmodes *u = push_modes(L);
+    o.enrich_nodes = enodes, o.enrich_nn = enn, o.enrich_dofs = (unsigned)emask;
+    damping_parse(L, &o);
+    lmodes *u = push_modes(L);   /* exists before the core allocates anything */
     int ui = lua_gettop(L);
-    ltrunc tr;
-    memset(&tr, 0, sizeof tr);
-    int st = bl_assembly_new(ctx, model, &a), *eq = NULL;
-    if (!st) st = bl_assembly_build(a, BL_ASM_K | BL_ASM_M);
-    if (!st && enodes) {
-        eq = enrich_eqs(a, enodes, enn, emask, &o.nenrich);
-        if (o.nenrich == 0) st = bl_ctx_error(ctx, BL_EINVAL, "enrich selects no free DOF");
-    }
-    if (!st && check && (st = trunc_patterns(a, model, &tr)) == 0) {
-        o.trunc_F = tr.F, o.trunc_nf = tr.nf, o.trunc_out = tr.out;
-    }
-    o.enrich = eq;
-    o.fingerprint = bl_modal_fingerprint(model);
-    if (!st) st = bl_modal_solve(ctx, &a->cc, a->K, a->M, &o, &u->m, NULL);
-    if (!st) st = damping_apply(&dmp, a, u->m);
-    if (!st) st = modes_set_map(ctx, u, a->dof);
-    free(eq);
-    bl_assembly_free(&a);
-    if (st) {
-        trunc_free(&tr);
-        return bl_lua_fail(L, fn);
-    }
-    if (tr.nf > 0) trunc_publish(L, ui, &tr, u->m);
-    trunc_free(&tr);
+    bl_modal_run_result r;
+    if (bl_modal_run(ctx, model, &o, &r)) return bl_lua_fail(L, fn);
+    u->m = r.modes, u->eq_node = r.eq_node, u->eq_dof = r.eq_dof, u->nnodes = r.nnodes;
+    r.modes = NULL, r.eq_node = NULL, r.eq_dof = NULL;   /* now the userdata's */
+    trunc_publish(L, ui, &r.trunc);   /* (raises only when Lua runs out of memory) */
+    bl_modal_run_result_free(ctx, &r, 0);
     lua_settop(L, ui);
     return 1;
 }
