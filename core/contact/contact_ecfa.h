@@ -6,9 +6,11 @@
  * damping, creepages including the rail's elastic velocity, creep forces, and the
  * generalized forces on the wheel and on the rail nodal DOF.
  *
- * Global frame: x along the (undeformed) rail, y lateral to the right, z up.  A rail is
- * straight in its reference state, at lateral position Y0 and top height Z0; side = +1 for
- * a right rail (profile y to +Y, the field side), -1 for a left rail (profile mirrored).
+ * Global frame: x along the (undeformed) rail, y lateral, z up.  A rail is straight in its
+ * reference state, at lateral position Y0 and top height Z0; side is the sign of global y
+ * towards the rail's field side: +1 (profile y to +Y) for a rail at y > 0, -1 (profile
+ * mirrored) for a rail at y < 0.  In ballast's frame (y to the left of the running
+ * direction, docs/api/track.md "Rail sides") the right rail is side -1, the left rail +1.
  *
  * Rail kinematics (linear in the nodal DOF q, small rotations): rail nodes i at x_i with
  * DOF q_i = (ux, uy, uz, rx, ry, rz) (the FE beam node order of model.h).  Between nodes,
@@ -31,7 +33,8 @@
 typedef struct bl_rail {
     bl_ctx *ctx;
     const bl_profile *profile;   /* borrowed; must outlive the rail */
-    int side;                    /* +1 right rail, -1 left rail */
+    int side;                    /* sign of y towards the field side: -1 right rail (y < 0),
+                                    +1 left rail (ballast's rail sides) */
     double Y0, Z0;               /* lateral position and top height of the profile origin */
     int n;                       /* number of rail (geometric) nodes */
     double *x;                   /* node positions along x [m], increasing (owned) */
@@ -104,7 +107,7 @@ int bl_rail_forces_back(const bl_rail *src, const bl_rail *dst, const double *Qd
  * (global). */
 typedef struct bl_wheel {
     const bl_profile *profile;
-    int side;                  /* +1 right wheel, -1 left wheel (profile mirrored) */
+    int side;                  /* as the rail's: -1 right wheel (y < 0), +1 left wheel */
     double r0, offset;
     double R[3], A[9], Rd[3], w[3];
     int orient;                /* set by bl_wheel_init: sense of the profile parameter */

@@ -23,7 +23,8 @@ int bl_rail_new(bl_ctx *ctx, const bl_profile *profile, int side, double Y0, dou
     *out = NULL;
     if (!profile) return bl_ctx_error(ctx, BL_EINVAL, "rail: no profile");
     if (side != 1 && side != -1)
-        return bl_ctx_error(ctx, BL_EINVAL, "rail: side must be +1 (right) or -1 (left)");
+        return bl_ctx_error(ctx, BL_EINVAL, "rail: side must be -1 (the right rail, y < 0) or "
+                            "+1 (the left rail, y > 0)");
     if (n < 2) return bl_ctx_error(ctx, BL_EINVAL, "rail: need at least 2 nodes, got %d", n);
     for (int i = 1; i < n; i++)
         if (!(x[i] > x[i - 1]))
