@@ -207,7 +207,6 @@ int bl_grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz, const char *
     if (nc > (size_t)-1 / sz) nc = (size_t)need;
     void *p = bl_realloc(ctx, *arr, nc * sz);
     if (!p) return BL_ENOMEM;
-    memset((char *)p + (size_t)*cap * sz, 0, (nc - (size_t)*cap) * sz);
     *arr = p;
     *cap = (int)nc;
     return BL_OK;

@@ -105,9 +105,10 @@ void *bl_calloc(bl_ctx *ctx, size_t n, size_t size);
 void *bl_realloc(bl_ctx *ctx, void *p, size_t size);
 void bl_free(bl_ctx *ctx, void *p);
 /* Grow the array *arr of entries of sz bytes, capacity *cap, to hold at least `need`
- * entries: the capacity doubles (from 16), new entries are zeroed.  Refuses with BL_ENOMEM
- * and a message naming `what` a negative need or one beyond INT_MAX entries or SIZE_MAX
- * bytes (counts read from files or given by users cannot overflow here). */
+ * entries: the capacity doubles (from 16); new entries are NOT initialized (zeroing the
+ * spare capacity would touch its pages: +2 % peak memory in bench_assembly).  Refuses with
+ * BL_ENOMEM and a message naming `what` a negative need or one beyond INT_MAX entries or
+ * SIZE_MAX bytes (counts read from files or given by users cannot overflow here). */
 int bl_grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz, const char *what);
 
 /* Wall-clock seconds (monotonic) for timings. */
