@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic.h"
 #include "plot.h"
 #include "render.h"
 
@@ -426,10 +427,9 @@ int bl_plot_csv(bl_ctx *ctx, const bl_series *s, int ns, const char *xlabel,
                 const char *ylabel, const char *path)
 {
     if (ns < 1) return bl_ctx_error(ctx, BL_EINVAL, "plot csv: no series given");
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "w");
-    if (!f) return bl_ctx_error(ctx, BL_EIO, "cannot write '%s': %s", path, strerror(errno));
+    bl_out *o = bl_out_open(ctx, path);   /* atomic: temp + rename (core/atomic.h) */
+    if (!o) return BL_EIO;
+    FILE *f = bl_out_file(o);
     char col[512];
     int intr = 0;
     if (shared_x(s, ns)) {
@@ -462,16 +462,9 @@ int bl_plot_csv(bl_ctx *ctx, const bl_series *s, int ns, const char *xlabel,
             }
         }
     }
-    int bad = ferror(f);
-    if (fclose(f) != 0) bad = 1;
     if (intr) {
-        remove(tmp);
+        bl_out_close(o, 0);
         return bl_ctx_check_interrupt(ctx, "plot csv");
     }
-    if (bad || rename(tmp, path) != 0) {
-        int e = errno;
-        remove(tmp);
-        return bl_ctx_error(ctx, BL_EIO, "cannot write '%s': %s", path, strerror(e));
-    }
-    return BL_OK;
+    return bl_out_close(o, 1);
 }

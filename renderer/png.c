@@ -2,8 +2,9 @@
  * png.c -- PNG output and input through libpng's simplified API (png_image, libpng >= 1.6),
  * which reports errors in the struct instead of longjmp-ing, so nothing here jumps.
  *
- * Writing goes to "<path>.tmp-<pid>" and is renamed over path only when complete, so a
- * failed or interrupted write never leaves a partial PNG (DESIGN.md "Nothing lost").
+ * Writing goes through core/atomic.h ("<path>.tmp-<pid>" renamed over path only when
+ * complete), so a failed or interrupted write never leaves a partial PNG (DESIGN.md
+ * "Nothing lost").
  */
 #include <errno.h>
 #include <png.h>
@@ -12,21 +13,15 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic.h"
 #include "image.h"
 
 int bl_png_write(bl_ctx *ctx, const bl_image *img, const char *path)
 {
     if (!path || !*path) return bl_ctx_error(ctx, BL_EINVAL, "PNG output: empty file name");
-    size_t n = strlen(path) + 32;
-    char *tmp = bl_malloc(ctx, n);
-    if (!tmp) return BL_ENOMEM;
-    snprintf(tmp, n, "%s.tmp-%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "wb");
-    if (!f) {
-        int e = errno;
-        bl_free(ctx, tmp);
-        return bl_ctx_error(ctx, BL_EIO, "cannot write '%s': %s", path, strerror(e));
-    }
+    bl_out *o = bl_out_open(ctx, path);
+    if (!o) return BL_EIO;
+    FILE *f = bl_out_file(o);
     png_image pi;
     memset(&pi, 0, sizeof pi);
     pi.version = PNG_IMAGE_VERSION;
@@ -41,18 +36,11 @@ int bl_png_write(bl_ctx *ctx, const bl_image *img, const char *path)
     char why[256];
     snprintf(why, sizeof why, "%s", ok ? "" : pi.message);
     png_image_free(&pi);
-    if (fclose(f) != 0 && ok) {
-        ok = 0;
-        snprintf(why, sizeof why, "%s", strerror(errno));
+    if (!ok) {
+        bl_out_close(o, 0);
+        return bl_ctx_error(ctx, BL_EIO, "cannot write '%s': %s", path, why);
     }
-    if (ok && rename(tmp, path) != 0) {
-        ok = 0;
-        snprintf(why, sizeof why, "rename failed: %s", strerror(errno));
-    }
-    if (!ok) remove(tmp);
-    bl_free(ctx, tmp);
-    if (!ok) return bl_ctx_error(ctx, BL_EIO, "cannot write '%s': %s", path, why);
-    return BL_OK;
+    return bl_out_close(o, 1);   /* flush/close errors name the reason (e.g. disk full) */
 }
 
 int bl_png_read(bl_ctx *ctx, const char *path, bl_image **out)

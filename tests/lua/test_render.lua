@@ -240,4 +240,17 @@ T.raises(function() ballast.plot{ series = { { x = {}, y = {} } }, out = T.tmp("
          "need equal, >= 1", "an empty series is an error, not a hang")
 T.raises(function() ballast.plot{ series = { { x = {0 / 0}, y = {1} } }, out = T.tmp("plot_nan.png") } end,
          "no finite point", "a series without a finite point is an error")
+-- atomic output never replaces a special file (core/atomic.h): a FIFO named like the target
+-- stays a FIFO, and the error says why (a directory likewise)
+do
+  local fifo = T.tmp("atomic_fifo.png")
+  os.remove(fifo)
+  assert(os.execute("mkfifo '" .. fifo .. "'"))
+  T.raises(function() ballast.plot{ series = { { x = {0, 1}, y = {0, 1} } }, out = fifo } end,
+           "is not a regular file", "plot onto a FIFO")
+  local p = io.popen("stat -c %F '" .. fifo .. "'"); local kind = p:read("l"); p:close()
+  T.eq(kind, "fifo", "the FIFO is still a FIFO")
+  os.remove(fifo)
+end
+
 T.done()
