@@ -19,14 +19,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "element_kind.h"
 #include "render.h"
 #include "scene_impl.h"
 
-/* C3D8 local faces, counter-clockwise seen from outside for a positive Jacobian
- * (nodes 0-3 bottom, 4-7 top, CalculiX/Abaqus numbering). */
-static const int hex_faces[6][4] = {
-    {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7},
-};
+/* C3D8 local faces, counter-clockwise seen from outside for a positive Jacobian: the
+ * element descriptor's (core/fe/element_kind.c). */
+#define hex_faces (bl_element_kinds[BL_EL_HEX8].faces)
 
 typedef struct hslot {
     int key[4];   /* sorted nodes; key[0] == -1 empty */

@@ -96,6 +96,9 @@ int bl_beam_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const d
                     double *K, double *M, double *C);
 int bl_hex8_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
                     double *K, double *M, double *C);
+int bl_hex8_element_stress(bl_ctx *ctx, const bl_model *m, const bl_element *e,
+                           const double *X, const double *u, double *eps_gp, double *sig_gp,
+                           double *eps_n, double *sig_n);
 int bl_spring_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,
                       double *K, double *M, double *C);
 int bl_mass_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const double *X,

@@ -8,12 +8,19 @@
 
 #include "element.h"
 
+/* C3D8 local faces, counter-clockwise seen from outside for a positive Jacobian (nodes
+ * 0-3 bottom, 4-7 top, CalculiX/Abaqus numbering). */
+static const int hex8_faces[6][4] = {
+    {0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7},
+};
+
 const bl_element_kind bl_element_kinds[BL_EL_NTYPES] = {
-    /* name      nn     dpn mat sec C  vtk gmsh matrices */
-    [BL_EL_BEAM2]  = {"beam",   2, 2, 6, 1, 1, 0, 3,  1, bl_beam_element},
-    [BL_EL_HEX8]   = {"hex8",   8, 8, 3, 1, 0, 0, 12, 5, bl_hex8_element},
-    [BL_EL_SPRING] = {"spring", 1, 2, 3, 0, 0, 1, 3,  0, bl_spring_element},
-    [BL_EL_MASS]   = {"mass",   1, 1, 3, 0, 0, 0, 1,  0, bl_mass_element},
+    /* name      nn     dpn mat sec C  vtk gmsh matrices  ngauss stress faces */
+    [BL_EL_BEAM2]  = {"beam",   2, 2, 6, 1, 1, 0, 3,  1, bl_beam_element,   0, NULL, 0, NULL},
+    [BL_EL_HEX8]   = {"hex8",   8, 8, 3, 1, 0, 0, 12, 5, bl_hex8_element,   8, bl_hex8_element_stress,
+                      6, hex8_faces},
+    [BL_EL_SPRING] = {"spring", 1, 2, 3, 0, 0, 1, 3,  0, bl_spring_element, 0, NULL, 0, NULL},
+    [BL_EL_MASS]   = {"mass",   1, 1, 3, 0, 0, 0, 1,  0, bl_mass_element,   0, NULL, 0, NULL},
 };
 
 const char *const bl_element_names[BL_EL_NTYPES + 1] = {"beam", "hex8", "spring", "mass", NULL};

@@ -16,6 +16,16 @@
 typedef int (*bl_element_matrices_fn)(bl_ctx *ctx, const bl_model *m, const bl_element *e,
                                       const double *X, double *K, double *M, double *C);
 
+/* Strains and stresses from the element's nodal displacements u[3 * nn]: at its ngauss
+ * stress points (eps_gp, sig_gp: ngauss x 6, Voigt xx yy zz xy yz zx, engineering shear)
+ * and extrapolated to its nodes (eps_n, sig_n: nn x 6).  Returns BL_OK or a status. */
+typedef int (*bl_element_stress_fn)(bl_ctx *ctx, const bl_model *m, const bl_element *e,
+                                    const double *X, const double *u, double *eps_gp,
+                                    double *sig_gp, double *eps_n, double *sig_n);
+
+/* Most stress points of any element type (recovery arrays are sized by it). */
+#define BL_EL_MAX_GAUSS 8
+
 typedef struct bl_element_kind {
     const char *name;          /* "beam", "hex8", "spring", "mass": Lua and messages */
     int nn_min, nn_max;        /* node count (a spring: 1 to ground or 2) */
@@ -26,6 +36,10 @@ typedef struct bl_element_kind {
     int vtk_cell;              /* VTK cell type with nn_max nodes (1 node: VTK_VERTEX) */
     int gmsh_type;             /* Gmsh .msh element type read as this element, 0 none */
     bl_element_matrices_fn matrices;
+    int ngauss;                /* stress points (0: no stresses, e.g. beams and springs) */
+    bl_element_stress_fn stress;     /* NULL when ngauss = 0 */
+    int nfaces;                /* boundary faces of a solid (quadrilaterals), 0 otherwise */
+    const int (*faces)[4];     /* local node numbers, counter-clockwise seen from outside */
 } bl_element_kind;
 
 /* The table, indexed by BL_EL_*. */

@@ -409,3 +409,14 @@ int bl_hex8_element(bl_ctx *ctx, const bl_model *m, const bl_element *e, const d
     (void)C;
     return bl_hex8_matrices(ctx, X, &m->mat[e->mat], e->variant, K, M);
 }
+
+int bl_hex8_element_stress(bl_ctx *ctx, const bl_model *m, const bl_element *e,
+                           const double *X, const double *u, double *eps_gp, double *sig_gp,
+                           double *eps_n, double *sig_n)
+{
+    int st = bl_hex8_stress(ctx, X, &m->mat[e->mat], e->variant, u, eps_gp, sig_gp, NULL);
+    if (st) return st;
+    bl_hex8_extrapolate(sig_gp, 6, sig_n);
+    bl_hex8_extrapolate(eps_gp, 6, eps_n);
+    return BL_OK;
+}

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "element.h"
+#include "element_kind.h"
 #include "recovery.h"
 
 void bl_recovery_free(bl_ctx *ctx, bl_recovery **pr)
@@ -29,8 +30,8 @@ static int alloc_rec(bl_ctx *ctx, bl_recovery *r)
 {
     size_t nh = (size_t)(r->nhex ? r->nhex : 1), nn = (size_t)(r->nnodes ? r->nnodes : 1);
     r->hex = bl_malloc(ctx, nh * sizeof(int));
-    r->sig_gp = bl_malloc(ctx, nh * 48 * sizeof(double));
-    r->eps_gp = bl_malloc(ctx, nh * 48 * sizeof(double));
+    r->sig_gp = bl_malloc(ctx, nh * 6 * BL_EL_MAX_GAUSS * sizeof(double));
+    r->eps_gp = bl_malloc(ctx, nh * 6 * BL_EL_MAX_GAUSS * sizeof(double));
     r->sig_node = bl_calloc(ctx, nn * 6, sizeof(double));
     r->eps_node = bl_calloc(ctx, nn * 6, sizeof(double));
     r->vm_node = bl_calloc(ctx, nn, sizeof(double));
@@ -42,22 +43,24 @@ static int alloc_rec(bl_ctx *ctx, bl_recovery *r)
 }
 
 /* Gauss values of hex k (element e), extrapolated and accumulated at its nodes. */
-static int one_hex(bl_ctx *ctx, const bl_model *m, const double *u6, int e, bl_recovery *r,
-                   int k)
+/* Stresses of solid element e (its descriptor's stress function) into slot k. */
+static int one_solid(bl_ctx *ctx, const bl_model *m, const double *u6, int e, bl_recovery *r,
+                     int k)
 {
     const bl_element *el = &m->el[e];
-    double X[24], u[24], ns[48], ne[48];
-    for (int a = 0; a < 8; a++)
+    const bl_element_kind *kind = &bl_element_kinds[el->type];
+    double X[3 * BL_EL_MAX_NODES], u[3 * BL_EL_MAX_NODES];
+    double ns[6 * BL_EL_MAX_NODES], ne[6 * BL_EL_MAX_NODES];
+    for (int a = 0; a < el->nn; a++)
         for (int d = 0; d < 3; d++) {
             X[3 * a + d] = m->x[3 * el->n[a] + d];
             u[3 * a + d] = u6[6 * el->n[a] + d];
         }
-    double *sg = r->sig_gp + 48 * (size_t)k, *eg = r->eps_gp + 48 * (size_t)k;
-    int st = bl_hex8_stress(ctx, X, &m->mat[el->mat], el->variant, u, eg, sg, NULL);
+    double *sg = r->sig_gp + 6 * BL_EL_MAX_GAUSS * (size_t)k,
+           *eg = r->eps_gp + 6 * BL_EL_MAX_GAUSS * (size_t)k;
+    int st = kind->stress(ctx, m, el, X, u, eg, sg, ne, ns);
     if (st) return bl_ctx_wrap(ctx, "recovery, element %d: ", el->id);
-    bl_hex8_extrapolate(sg, 6, ns);
-    bl_hex8_extrapolate(eg, 6, ne);
-    for (int a = 0; a < 8; a++) {
+    for (int a = 0; a < el->nn; a++) {
         int n = el->n[a];
         for (int c = 0; c < 6; c++) {
             r->sig_node[6 * n + c] += ns[6 * a + c];
@@ -68,6 +71,13 @@ static int one_hex(bl_ctx *ctx, const bl_model *m, const double *u6, int e, bl_r
     return BL_OK;
 }
 
+/* elements whose descriptor has stress points (the solids) */
+static int has_stress(const bl_element *e)
+{
+    const bl_element_kind *k = bl_element_kind_of(e->type);
+    return k && k->ngauss > 0;
+}
+
 int bl_recovery_stress(bl_ctx *ctx, const bl_model *m, const double *u6, int part,
                        bl_recovery **out)
 {
@@ -76,13 +86,13 @@ int bl_recovery_stress(bl_ctx *ctx, const bl_model *m, const double *u6, int par
     if (!r) return BL_ENOMEM;
     r->nnodes = m->nnodes;
     for (int e = 0; e < m->nel; e++)
-        r->nhex += m->el[e].type == BL_EL_HEX8 && (part < 0 || m->el[e].part == part);
+        r->nhex += has_stress(&m->el[e]) && (part < 0 || m->el[e].part == part);
     int st = alloc_rec(ctx, r);
     for (int e = 0, k = 0; e < m->nel && !st; e++) {
-        if (m->el[e].type != BL_EL_HEX8 || (part >= 0 && m->el[e].part != part)) continue;
+        if (!has_stress(&m->el[e]) || (part >= 0 && m->el[e].part != part)) continue;
         if ((k & 1023) == 1023 && bl_ctx_check_interrupt(ctx, "stress recovery")) st = BL_EINTR;
         r->hex[k] = e;
-        if (!st) st = one_hex(ctx, m, u6, e, r, k);
+        if (!st) st = one_solid(ctx, m, u6, e, r, k);
         k++;
     }
     if (st) {

@@ -1,6 +1,8 @@
 /*
  * test_element_kind.c -- the element descriptor table (core/fe/element_kind.c):
  *  - every row is complete and its name equals bl_element_names (the bindings' table);
+ *    stress points come with a stress function, faces with a face table; the hex8 faces
+ *    face outwards (cross product of their edges against the cube's centre);
  *  - VTK cell types are those of the VTK File Formats specification (1 vertex, 3 line,
  *    12 hexahedron) and Gmsh types those of the MSH 4.1 reference (1 line, 5 hexahedron);
  *  - through the assembly, each element reports nn * dof_per_node local DOF, and damping
@@ -28,6 +30,34 @@ static void test_table(void)
     ASSERT_EQ_INT(bl_element_kinds[BL_EL_BEAM2].vtk_cell, 3);
     ASSERT_EQ_INT(bl_element_kinds[BL_EL_HEX8].gmsh_type, 5);
     ASSERT_EQ_INT(bl_element_kinds[BL_EL_BEAM2].gmsh_type, 1);
+    for (int t = 0; t < BL_EL_NTYPES; t++) {
+        const bl_element_kind *k = &bl_element_kinds[t];
+        ASSERT_TRUE((k->ngauss > 0) == (k->stress != NULL));
+        ASSERT_TRUE(k->ngauss <= BL_EL_MAX_GAUSS);
+        ASSERT_TRUE((k->nfaces > 0) == (k->faces != NULL));
+    }
+    /* hex8 faces of the unit cube (C3D8 order) are counter-clockwise seen from outside:
+     * (p1 - p0) x (p3 - p0) points away from the centre, and every node is on 3 faces */
+    {
+        static const double X[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                       {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+        const bl_element_kind *k = &bl_element_kinds[BL_EL_HEX8];
+        int seen[8] = {0};
+        ASSERT_EQ_INT(k->nfaces, 6);
+        for (int f = 0; f < k->nfaces; f++) {
+            const int *q = k->faces[f];
+            double a[3], b[3], c[3] = {0, 0, 0}, n[3];
+            for (int d = 0; d < 3; d++) {
+                a[d] = X[q[1]][d] - X[q[0]][d], b[d] = X[q[3]][d] - X[q[0]][d];
+                for (int i = 0; i < 4; i++) c[d] += X[q[i]][d] / 4 - 0.125;
+            }
+            n[0] = a[1] * b[2] - a[2] * b[1], n[1] = a[2] * b[0] - a[0] * b[2];
+            n[2] = a[0] * b[1] - a[1] * b[0];
+            ASSERT_TRUE(n[0] * c[0] + n[1] * c[1] + n[2] * c[2] > 0);
+            for (int i = 0; i < 4; i++) seen[q[i]]++;
+        }
+        for (int i = 0; i < 8; i++) ASSERT_EQ_INT(seen[i], 3);
+    }
     bl_element one = {.type = BL_EL_SPRING, .nn = 1};
     ASSERT_EQ_INT(bl_element_vtk_cell(&one), 1);
 }
