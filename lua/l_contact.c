@@ -192,7 +192,8 @@ static int profile_tostring(lua_State *L)
 static int envelope_side(lua_State *L, const bl_profile *p, int idx)
 {
     static const char *const sides[] = {"auto", "top", "bottom", NULL};
-    int side = luaL_checkoption(L, idx, "auto", sides);
+    int side = lua_isnoneornil(L, idx)
+                   ? 0 : bl_lua_checkenum(L, idx, "Profile", "the envelope side", sides);
     if (side == 0) return p->kind != BL_PROFILE_WHEEL;   /* rails: top, wheels: bottom */
     return side == 1;
 }
