@@ -22,8 +22,14 @@ for _, side in ipairs{ "right", "left" } do
   for _, n in ipairs(layout.rails[side].nodes) do rails[#rails + 1] = n end
 end
 -- eigenmodes + static corrections at the rail nodes: the soil modes alone miss most of the
--- rail's local flexibility (Model:modal's truncation check prints what is captured)
-local modes = model:modal{ count = small and 20 or 300, enrich = { nodes = rails, dofs = { "uz" } } }
+-- rail's local flexibility (Model:modal's truncation check prints what is captured).
+-- damping = "rayleigh": the materials' Rayleigh damping and the pads' dashpots (Table I
+-- C = 4.6e4 N s/m) projected on the basis, as the seed's stiffness-proportional damping.
+-- Without it the modal track is undamped and the wheel keeps exciting the rail between the
+-- sleepers: the contact force then swings 37..77 kN (22..80 kN with a twice finer rail
+-- mesh) where the damped track gives 52..63 kN (52..64 kN), mesh-converged.
+local modes = model:modal{ count = small and 20 or 300, enrich = { nodes = rails, dofs = { "uz" } },
+                           damping = "rayleigh" }
 print(modes)
 
 -- probes on the right rail: above the middle sleeper and mid-span before it
