@@ -25,6 +25,10 @@
 typedef struct bl_spline {
     int n;
     double *t, *g, *c;
+    /* interval lookup in O(1): n equal buckets over [t0, t_{n-1}], bucket[k] = the interval
+     * holding the bucket's left edge (the contact search evaluates profiles ~1e5 times/s) */
+    int *bucket;
+    double binv;           /* buckets per unit of t */
 } bl_spline;
 
 /* Fit a C2 cubic spline through (t_i, v_i), i < n (n >= 2, t strictly increasing).

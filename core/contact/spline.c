@@ -23,7 +23,9 @@ void bl_spline_free(bl_ctx *ctx, bl_spline *sp)
     bl_free(ctx, sp->t);
     bl_free(ctx, sp->g);
     bl_free(ctx, sp->c);
+    bl_free(ctx, sp->bucket);
     sp->t = sp->g = sp->c = NULL;
+    sp->bucket = NULL;
     sp->n = 0;
 }
 
@@ -108,6 +110,35 @@ static int assemble_and_solve(bl_ctx *ctx, bl_spline *sp, const double *v, const
     return BL_OK;
 }
 
+/* bucket[k]: the interval i (x[i] <= b_k < x[i+1]) of bucket k's left edge b_k = x0 + k/binv */
+static int build_buckets(bl_ctx *ctx, bl_spline *sp)
+{
+    int n = sp->n;
+    const double *x = sp->t;
+    sp->binv = (n - 1) / (x[n - 1] - x[0]);
+    if (!(sp->bucket = bl_malloc(ctx, (size_t)n * sizeof(int)))) return BL_ENOMEM;
+    for (int k = 0, i = 0; k < n; k++) {
+        double b = x[0] + k / sp->binv;
+        while (i < n - 2 && x[i + 1] <= b) i++;
+        sp->bucket[k] = i;
+    }
+    return BL_OK;
+}
+
+/* the interval lo with x[lo] <= t < x[lo+1], for x[0] <= t < x[n-1] (the binary search's
+ * answer: from the bucket's interval forward, a few knots at most) */
+static int locate(const bl_spline *sp, double t)
+{
+    const double *x = sp->t;
+    int k = (int)((t - x[0]) * sp->binv);
+    if (k < 0) k = 0;
+    if (k > sp->n - 1) k = sp->n - 1;
+    int lo = sp->bucket[k];
+    while (lo > 0 && x[lo] > t) lo--;          /* rounding of the bucket edge */
+    while (lo < sp->n - 2 && x[lo + 1] <= t) lo++;
+    return lo;
+}
+
 int bl_spline_fit(bl_ctx *ctx, bl_spline *sp, int n, const double *t, const double *v,
                   const double *w, double smooth)
 {
@@ -136,6 +167,7 @@ int bl_spline_fit(bl_ctx *ctx, bl_spline *sp, int n, const double *t, const doub
     }
     memcpy(sp->t, t, (size_t)n * sizeof(double));
     int st = assemble_and_solve(ctx, sp, v, w, smooth);
+    if (!st) st = build_buckets(ctx, sp);
     if (st) bl_spline_free(ctx, sp);
     return st;
 }
@@ -157,14 +189,8 @@ double bl_spline_eval_interval(const bl_spline *sp, int lo, double t, double *d1
 int bl_spline_find(const bl_spline *sp, double t)
 {
     const double *x = sp->t;
-    int lo = 0, hi = sp->n - 1;
-    if (t <= x[0] || t >= x[hi]) return -1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (x[mid] <= t) lo = mid;
-        else hi = mid;
-    }
-    return lo;
+    if (t <= x[0] || t >= x[sp->n - 1]) return -1;
+    return locate(sp, t);
 }
 
 double bl_spline_eval(const bl_spline *sp, double t, double *d1, double *d2)
@@ -179,11 +205,6 @@ double bl_spline_eval(const bl_spline *sp, double t, double *d1, double *d2)
         if (d2) *d2 = 0;
         return ve + dd * (t - te);
     }
-    int lo = 0, hi = n - 1;                     /* x[lo] <= t <= x[hi], hi = lo + 1 */
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (x[mid] <= t) lo = mid;
-        else hi = mid;
-    }
+    int lo = t >= x[n - 1] ? n - 2 : locate(sp, t);   /* x[lo] <= t <= x[lo+1] */
     return bl_spline_eval_interval(sp, lo, t, d1, d2);
 }

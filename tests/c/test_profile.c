@@ -250,10 +250,40 @@ static void test_parametric(bl_ctx *ctx)
     }
 }
 
+/* bl_spline_find's O(1) bucket lookup returns the interval a plain binary search finds, on
+ * strongly non-uniform knots, at the knots themselves and between them */
+static void test_spline_find(bl_ctx *ctx)
+{
+    enum { N = 200 };
+    double t[N], v[N];
+    for (int i = 0; i < N; i++) {
+        double u = (double)i / (N - 1);
+        t[i] = u * u * u + 1e-3 * i;   /* dense at the start, sparse at the end */
+        v[i] = sin(5 * u);
+    }
+    bl_spline sp;
+    ASSERT_EQ_INT(bl_spline_fit(ctx, &sp, N, t, v, NULL, 0.0), 0);
+    int bad = 0;
+    for (int k = 0; k < 20000; k++) {
+        double q = k < N ? t[k] : t[0] + (t[N - 1] - t[0]) * ((k * 7919) % 20011) / 20011.0;
+        int lo = 0, hi = N - 1;
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (t[mid] <= q) lo = mid;
+            else hi = mid;
+        }
+        int want = q <= t[0] || q >= t[N - 1] ? -1 : lo;
+        bad += bl_spline_find(&sp, q) != want;
+    }
+    ASSERT_EQ_INT(bad, 0);
+    bl_spline_free(ctx, &sp);
+}
+
 int main(void)
 {
     bl_ctx *ctx = bl_ctx_new();
     test_spline(ctx);
+    test_spline_find(ctx);
     test_circle(ctx);
     test_s1002_uic60(ctx);
     test_bad_files(ctx);
