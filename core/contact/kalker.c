@@ -60,29 +60,32 @@ int bl_kalker_in_range(double g)
     return g >= 0.1 - 1e-12 && g <= 10.0 + 1e-9;
 }
 
-/* Fritsch-Carlson slope at node i of the values y[] on the uniform grid (step h). */
-static double pchip_slope(const double *y, int i, double h)
+/* Fritsch-Carlson slope at node i of the values y[0], y[st], y[2 st], ... (one column of the
+ * table read in place, stride st) on the uniform grid (step h). */
+#define Y(i) y[(size_t)(i) * st]
+static double pchip_slope(const double *y, size_t st, int i, double h)
 {
-    if (i == 0) return (y[1] - y[0]) / h;
-    if (i == NROW - 1) return (y[NROW - 1] - y[NROW - 2]) / h;
-    double d0 = (y[i] - y[i - 1]) / h, d1 = (y[i + 1] - y[i]) / h;
+    if (i == 0) return (Y(1) - Y(0)) / h;
+    if (i == NROW - 1) return (Y(NROW - 1) - Y(NROW - 2)) / h;
+    double d0 = (Y(i) - Y(i - 1)) / h, d1 = (Y(i + 1) - Y(i)) / h;
     if (d0 * d1 <= 0) return 0.0;
     return 2.0 * d0 * d1 / (d0 + d1);          /* harmonic mean: monotone */
 }
 
-static double interp_s(const double *y, double s)
+static double interp_s(const double *y, size_t st, double s)
 {
     const double h = 0.1;
-    if (s <= node_s(0)) return y[0];
-    if (s >= node_s(NROW - 1)) return y[NROW - 1];
+    if (s <= node_s(0)) return Y(0);
+    if (s >= node_s(NROW - 1)) return Y(NROW - 1);
     int i = (int)floor((s - node_s(0)) / h);
     if (i > NROW - 2) i = NROW - 2;
     double t = (s - node_s(i)) / h;
-    double m0 = pchip_slope(y, i, h) * h, m1 = pchip_slope(y, i + 1, h) * h;
+    double m0 = pchip_slope(y, st, i, h) * h, m1 = pchip_slope(y, st, i + 1, h) * h;
     double t2 = t * t, t3 = t2 * t;
-    return (2 * t3 - 3 * t2 + 1) * y[i] + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * y[i + 1]
+    return (2 * t3 - 3 * t2 + 1) * Y(i) + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * Y(i + 1)
            + (t3 - t2) * m1;
 }
+#undef Y
 
 /* Quadratic Lagrange through nu = 0, 0.25, 0.5. */
 static double interp_nu(const double v[3], double nu)
@@ -102,12 +105,10 @@ int bl_kalker_coeffs(bl_ctx *ctx, double g, double nu, bl_kalker *out)
         return bl_ctx_error(ctx, BL_EINVAL, "kalker: Poisson ratio nu must be in [0, 0.5] "
                             "(the range of Kalker's table), got %g", nu);
     double s = to_s(g), c[4];
+    const size_t row = sizeof tab[0] / sizeof tab[0][0][0];   /* doubles per table row */
     for (int k = 0; k < 4; k++) {
-        double col[NROW], v[3];
-        for (int j = 0; j < 3; j++) {
-            for (int i = 0; i < NROW; i++) col[i] = tab[i][k][j];
-            v[j] = interp_s(col, s);
-        }
+        double v[3];
+        for (int j = 0; j < 3; j++) v[j] = interp_s(&tab[0][k][j], row, s);  /* in place */
         c[k] = interp_nu(v, nu);
     }
     out->C11 = c[0];

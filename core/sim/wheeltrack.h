@@ -131,7 +131,7 @@ void bl_wheeltrack_event_text(const bl_wheeltrack *wt, const bl_wheeltrack_event
  * contact and at every node and element middle of the flexible rail (the wheel will pass
  * them).  dt_max = min(0.3 / omega_c, the step where the stiff-mode loop gain reaches 0.5,
  * 0.5 / creep damping rate), measured bounds of the explicit ABM4 coupling; dt_rec =
- * min(T_c / 40, dt_max / 2) (docs/theory/wheeltrack.md sec. 5).  Either output may be NULL.
+ * min(T_c / 40, 0.7 dt_max) (docs/theory/wheeltrack.md sec. 5).  Either output may be NULL.
  * *omega_c (may be NULL): the highest contact frequency [rad/s].  Error when no wheel is in
  * contact. */
 int bl_wheeltrack_dt(bl_wheeltrack *wt, bl_mbs *s, double *dt_rec, double *dt_max,

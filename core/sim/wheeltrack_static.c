@@ -454,7 +454,10 @@ int bl_wheeltrack_dt(bl_wheeltrack *wt, bl_mbs *s, double *dt_rec, double *dt_ma
     if (!(om > 0))
         return bl_ctx_error(wt->ctx, BL_ESTATE, "wheelset '%s': no wheel in contact: the time "
                             "step cannot be derived (do the static start first)", wt->name);
-    if (dt_rec) *dt_rec = fmin(2 * M_PI / om / BL_WT_STEPS_PER_PERIOD, 0.5 * hm);
+    /* 0.7 dt_max: dt_max keeps a margin of its own (gain 0.5 against divergence near 1,
+     * omega h 0.3 against growth from 0.4); at 0.7 the verification track's contact forces
+     * differ from a run at 0.5 dt_max by 0.15 % of their range (docs/theory/wheeltrack.md) */
+    if (dt_rec) *dt_rec = fmin(2 * M_PI / om / BL_WT_STEPS_PER_PERIOD, 0.7 * hm);
     if (dt_max) *dt_max = hm;
     if (omega_c) *omega_c = om;
     return BL_OK;

@@ -136,7 +136,7 @@ int main(void)
     double om_h = sqrt(1.5 * c->N / c->delta / (0.5 * 1568));
     ASSERT_NEAR(om, om_h, 1e-9);
     ASSERT_NEAR(dtm, 0.3 / om_h, 1e-9);       /* ABM4 on the contact spring (measured 0.35) */
-    ASSERT_NEAR(dtr, fmin(2 * M_PI / om_h / 40, 0.5 * dtm), 1e-9);
+    ASSERT_NEAR(dtr, fmin(2 * M_PI / om_h / 40, 0.7 * dtm), 1e-9);   /* the rule, theory §5 */
     printf("contact frequency %.1f Hz, dt recommended %.3g s, max %.3g s\n", om / (2 * M_PI),
            dtr, dtm);
     ASSERT_EQ_INT(bl_wheeltrack_check_dt(r.wt, r.s, 0.5 * dtr), 0);
