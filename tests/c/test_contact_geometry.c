@@ -20,20 +20,14 @@
 #include <stdio.h>
 
 #include "bl_test.h"
+#include "bl_test_profile.h"
 #include "contact_geometry.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
 
-static bl_profile *load(bl_ctx *ctx, const char *name)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/data/profiles/%s", BL_SOURCE_DIR, name);
-    bl_profile *p = NULL;
-    if (bl_profile_read(ctx, path, NULL, &p)) fprintf(stderr, "%s\n", bl_ctx_message(ctx));
-    return p;
-}
+static bl_profile *load(bl_ctx *ctx, const char *name) { return bl_test_profile(ctx, name, NULL); }
 
 static void test_cone_on_circle(bl_ctx *ctx)
 {

@@ -32,6 +32,7 @@
 #include <string.h>
 
 #include "bl_test.h"
+#include "bl_test_profile.h"
 #include "contact_ecfa.h"
 #include "contact_geometry.h"
 
@@ -43,14 +44,10 @@
  * removes the rounding noise from the curvature (see test_profile.c). */
 static bl_profile *load(bl_ctx *ctx, const char *name)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/data/profiles/%s", BL_SOURCE_DIR, name);
-    bl_profile *p = NULL;
     bl_profile_opts o;
     bl_profile_opts_default(&o);
     o.smooth = 1e-10;
-    if (bl_profile_read(ctx, path, &o, &p)) fprintf(stderr, "%s\n", bl_ctx_message(ctx));
-    return p;
+    return bl_test_profile(ctx, name, &o);
 }
 
 static const double GAM = 0.025, RR = 0.3, R0 = 0.46, Y0 = 0.75;

@@ -17,6 +17,7 @@
 #include <stdlib.h>
 
 #include "bl_test.h"
+#include "bl_test_profile.h"
 #include "contact_profile.h"
 
 #ifndef SMOOTH
@@ -67,12 +68,8 @@ static void test_spline(bl_ctx *ctx)
 
 static bl_profile *load(bl_ctx *ctx, const char *name)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/data/profiles/%s", BL_SOURCE_DIR, name);
-    bl_profile *p = NULL;
-    int st = bl_profile_read(ctx, path, NULL, &p);
-    if (st) fprintf(stderr, "%s\n", bl_ctx_message(ctx));
-    ASSERT_EQ_INT(st, 0);
+    bl_profile *p = bl_test_profile(ctx, name, NULL);
+    ASSERT_TRUE(p != NULL);
     return p;
 }
 

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "bl_test_profile.h"
 #include "assembly.h"
 #include "contact_profile.h"
 #include "dof.h"
@@ -23,11 +24,7 @@ static const double LEN = 6.0, KZ = 4e7, KY = 2e7, KX = 1e7;
 
 static inline bl_profile *load(bl_ctx *ctx, const char *name)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s/data/profiles/%s", BL_SOURCE_DIR, name);
-    bl_profile *p = NULL;
-    if (bl_profile_read(ctx, path, NULL, &p)) fprintf(stderr, "%s\n", bl_ctx_message(ctx));
-    return p;
+    return bl_test_profile(ctx, name, NULL);
 }
 
 typedef struct {
