@@ -162,23 +162,49 @@ static double interp(const double wrow[12], const double *q, int e)
     return s;
 }
 
+/* The interpolated field at x from the nodal DOF q, the same sums as bl_rail_shape_at's
+ * tables times q but over the non-zero entries only (the contact search evaluates the rail
+ * surface ~1e5 times a second): u, theta = (rx, ry, rz) = (rx, -duz/dx, duy/dx) and their
+ * x-derivatives, u''.  Any output but u, th may be NULL.  BL_EINVAL outside the rail. */
+static int rail_fields(const bl_rail *r, const double *q, double x, double u[3], double th[3],
+                       double du[3], double dth[3], double ddu[3])
+{
+    if (!(x >= r->x[0] && x <= r->x[r->n - 1])) return BL_EINVAL;
+    int lo = 0, hi = r->n - 1;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (r->x[mid] <= x) lo = mid;
+        else hi = mid;
+    }
+    double L = r->x[lo + 1] - r->x[lo], xi = (x - r->x[lo]) / L;
+    double H[4], H1[4], H2[4];
+    hermite(xi, L, H, H1, H2);
+    const double *a = q + 6 * lo, *b = a + 6;
+    /* ux and the twist rx linear; uy from (uy, rz) = DOF 1, 5, 7, 11, uz from (uz, -ry) =
+     * DOF 2, 4, 8, 10 (beam convention rz = duy/dx, ry = -duz/dx) */
+    double y[4] = {a[1], a[5], b[1], b[5]}, z[4] = {a[2], -a[4], b[2], -b[4]};
+    double uy = 0, duy = 0, dduy = 0, uz = 0, duz = 0, dduz = 0;
+    for (int k = 0; k < 4; k++) {
+        uy += H[k] * y[k], duy += H1[k] * y[k], dduy += H2[k] * y[k];
+        uz += H[k] * z[k], duz += H1[k] * z[k], dduz += H2[k] * z[k];
+    }
+    u[0] = (1 - xi) * a[0] + xi * b[0], u[1] = uy, u[2] = uz;
+    th[0] = (1 - xi) * a[3] + xi * b[3], th[1] = -duz, th[2] = duy;
+    if (du) du[0] = (b[0] - a[0]) / L, du[1] = duy, du[2] = duz;
+    if (dth) dth[0] = (b[3] - a[3]) / L, dth[1] = -dduz, dth[2] = dduy;
+    if (ddu) ddu[0] = 0, ddu[1] = dduy, ddu[2] = dduz;
+    return BL_OK;
+}
+
 int bl_rail_surface(const bl_rail *r, double x, double s, double p[3], double rx[3],
                     double rs[3], double rxx[3], double rxs[3], double rss[3])
 {
-    bl_rail_shape sh;
-    if (bl_rail_shape_at(r, x, &sh)) return BL_EINVAL;
+    double u[3], th[3], du[3], dth[3], ddu[3], t[3];
+    if (rail_fields(r, r->q, x, u, th, du, dth, ddu)) return BL_EINVAL;
     double yp, zp, dy, dz, d2y, d2z;
     bl_profile_eval(r->profile, s, &yp, &zp, &dy, &dz, &d2y, &d2z);
     double d[3] = {0, r->side * yp, zp}, d1[3] = {0, r->side * dy, dz};
     double d2[3] = {0, r->side * d2y, d2z};
-    double u[3], th[3], du[3], dth[3], ddu[3], t[3];
-    for (int c = 0; c < 3; c++) {
-        u[c] = interp(sh.w[c], r->q, sh.e);
-        th[c] = interp(sh.w[3 + c], r->q, sh.e);
-        du[c] = interp(sh.dw[c], r->q, sh.e);
-        dth[c] = interp(sh.dw[3 + c], r->q, sh.e);
-        ddu[c] = interp(sh.d2w[c], r->q, sh.e);
-    }
     if (p) {
         bl_cross3(th, d, t);
         p[0] = x + u[0] + t[0];
@@ -204,15 +230,10 @@ int bl_rail_surface(const bl_rail *r, double x, double s, double p[3], double rx
 
 int bl_rail_velocity(const bl_rail *r, double x, double s, double v[3], double w[3])
 {
-    bl_rail_shape sh;
-    if (bl_rail_shape_at(r, x, &sh)) return BL_EINVAL;
     double yp, zp, d[3], t[3], ud[3];
+    if (rail_fields(r, r->qd, x, ud, w, NULL, NULL, NULL)) return BL_EINVAL;
     bl_profile_eval(r->profile, s, &yp, &zp, NULL, NULL, NULL, NULL);
     d[0] = 0, d[1] = r->side * yp, d[2] = zp;
-    for (int c = 0; c < 3; c++) {
-        ud[c] = interp(sh.w[c], r->qd, sh.e);
-        w[c] = interp(sh.w[3 + c], r->qd, sh.e);
-    }
     bl_cross3(w, d, t);
     for (int c = 0; c < 3; c++) v[c] = ud[c] + t[c];
     return BL_OK;
