@@ -116,17 +116,27 @@ static void hermite(double xi, double L, double H[4], double H1[4], double H2[4]
     H2[3] = (-2 + 6 * xi) / L;
 }
 
-int bl_rail_shape_at(const bl_rail *r, double x, bl_rail_shape *sh)
+/* The element holding x (x_lo <= x <= x_lo+1; its index, length and local coordinate), or
+ * -1 outside the rail. */
+static inline int element_at(const bl_rail *r, double x, double *L, double *xi)
 {
-    if (!(x >= r->x[0] && x <= r->x[r->n - 1])) return BL_EINVAL;
+    if (!(x >= r->x[0] && x <= r->x[r->n - 1])) return -1;
     int lo = 0, hi = r->n - 1;
     while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
         if (r->x[mid] <= x) lo = mid;
         else hi = mid;
     }
-    double L = r->x[lo + 1] - r->x[lo], xi = (x - r->x[lo]) / L;
-    double H[4], H1[4], H2[4];
+    *L = r->x[lo + 1] - r->x[lo];
+    *xi = (x - r->x[lo]) / *L;
+    return lo;
+}
+
+int bl_rail_shape_at(const bl_rail *r, double x, bl_rail_shape *sh)
+{
+    double L, xi, H[4], H1[4], H2[4];
+    int lo = element_at(r, x, &L, &xi);
+    if (lo < 0) return BL_EINVAL;
     hermite(xi, L, H, H1, H2);
     memset(sh, 0, sizeof *sh);
     sh->e = lo;
@@ -169,15 +179,9 @@ static double interp(const double wrow[12], const double *q, int e)
 static int rail_fields(const bl_rail *r, const double *q, double x, double u[3], double th[3],
                        double du[3], double dth[3], double ddu[3])
 {
-    if (!(x >= r->x[0] && x <= r->x[r->n - 1])) return BL_EINVAL;
-    int lo = 0, hi = r->n - 1;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (r->x[mid] <= x) lo = mid;
-        else hi = mid;
-    }
-    double L = r->x[lo + 1] - r->x[lo], xi = (x - r->x[lo]) / L;
-    double H[4], H1[4], H2[4];
+    double L, xi, H[4], H1[4], H2[4];
+    int lo = element_at(r, x, &L, &xi);
+    if (lo < 0) return BL_EINVAL;
     hermite(xi, L, H, H1, H2);
     const double *a = q + 6 * lo, *b = a + 6;
     /* ux and the twist rx linear; uy from (uy, rz) = DOF 1, 5, 7, 11, uz from (uz, -ry) =
