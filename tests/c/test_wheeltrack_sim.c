@@ -57,15 +57,7 @@ int main(void)
     bl_ctx *ctx = bl_ctx_new();
     ctx->quiet = 1;
     bl_profile *wp = load(ctx, "MBench_S1002_v3.prw"), *rp = load(ctx, "MBench_UIC60_v3.prr");
-    bl_geom_params gp;
-    bl_geom_params_default(&gp);
-    gp.wheel = wp, gp.rail = rp, gp.gauge = 1.430;
-    bl_geometry *g = NULL;
-    bl_geom_row row;
-    bl_geometry_new(ctx, &gp, &g);
-    bl_geometry_eval(g, 0.0, 0.0, &row);
-    double YR = row.right.Y - row.right.y_rail;
-    bl_geometry_free(&g);
+    double YR = centred_rail_y(ctx, wp, rp);
     track t;
     double xw[NN];
     for (int i = 0; i < NN; i++) xw[i] = 0.2 * i;   /* static corrections all along */

@@ -84,15 +84,7 @@ int main(void)
     ctx->quiet = 1;
     bl_profile *wp = load(ctx, "MBench_S1002_v3.prw"), *rp = load(ctx, "MBench_UIC60_v3.prr");
     /* rail profile origins where a centred wheelset touches at one point per wheel */
-    bl_geom_params gp;
-    bl_geom_params_default(&gp);
-    gp.wheel = wp, gp.rail = rp, gp.gauge = 1.430;
-    bl_geometry *g = NULL;
-    bl_geom_row row;
-    bl_geometry_new(ctx, &gp, &g);
-    bl_geometry_eval(g, 0.0, 0.0, &row);
-    double YR = row.right.Y - row.right.y_rail;
-    bl_geometry_free(&g);
+    double YR = centred_rail_y(ctx, wp, rp);
     track t;
     const double xw[3] = {2.05, 4.05, 0.0};
     int st = build_track(ctx, &t, YR, xw, 3);

@@ -13,6 +13,7 @@
 
 #include "bl_test_profile.h"
 #include "assembly.h"
+#include "contact_geometry.h"
 #include "contact_profile.h"
 #include "dof.h"
 #include "mesher.h"
@@ -37,6 +38,24 @@ typedef struct {
     double *phi[2];           /* rows of Phi per rail, 6 NN x ncols */
     double *omega;
 } track;
+
+/* Lateral position of the rail profile origins at which a centred wheelset (gauge 1.430 m,
+ * S1002 on UIC60) touches at one point per wheel, from the 2D contact-geometry table;
+ * NAN when the table cannot be built. */
+static inline double centred_rail_y(bl_ctx *ctx, bl_profile *wp, bl_profile *rp)
+{
+    bl_geom_params gp;
+    bl_geom_params_default(&gp);
+    gp.wheel = wp, gp.rail = rp, gp.gauge = 1.430;
+    bl_geometry *g = NULL;
+    bl_geom_row row;
+    if (bl_geometry_new(ctx, &gp, &g) || bl_geometry_eval(g, 0.0, 0.0, &row)) {
+        bl_geometry_free(&g);
+        return NAN;
+    }
+    bl_geometry_free(&g);
+    return row.right.Y - row.right.y_rail;
+}
 
 static inline int build_track(bl_ctx *ctx, track *t, double YR, const double *xw, int nxw)
 {
