@@ -51,7 +51,7 @@ static int modes_gc(lua_State *L)
 
 static lmodes *push_modes(lua_State *L)
 {
-    lmodes *u = lua_newuserdatauv(L, sizeof *u, 1);   /* user value: modes.truncation */
+    lmodes *u = lua_newuserdatauv(L, sizeof *u, 2);   /* user values: truncation, stats */
     memset(u, 0, sizeof *u);
     luaL_setmetatable(L, MODES_T);
     return u;
@@ -228,6 +228,31 @@ static void trunc_publish(lua_State *L, int idx, const bl_modal_truncation_repor
     lua_setiuservalue(L, idx, 1);
 }
 
+/* modes.stats: where the solve's time went (bl_modal_stats; seconds and counts). */
+static void stats_publish(lua_State *L, int idx, const bl_modal_stats *s)
+{
+    static const char *const tn[] = {"factor", "solve", "products", "orthogonalization",
+                                     "rayleigh_ritz", "residuals", "sturm", "total"};
+    double tv[] = {s->t_factor, s->t_solve, s->t_mmul, s->t_orth, s->t_rr, s->t_resid,
+                   s->t_sturm, s->t_total};
+    const char *cn[] = {"rhs", "products_columns", "restarts", "second_passes", "purified",
+                        "sturm_factorizations", "threads"};
+    int cv[] = {s->nsolve_cols, s->nmmul_cols, s->nrestart, s->nreorth, s->purified,
+                s->nsturm, s->threads};
+    lua_createtable(L, 0, 18);
+    for (size_t i = 0; i < sizeof tv / sizeof tv[0]; i++) {
+        lua_pushnumber(L, tv[i]);
+        lua_setfield(L, -2, tn[i]);
+    }
+    for (size_t i = 0; i < sizeof cv / sizeof cv[0]; i++) {
+        lua_pushinteger(L, cv[i]);
+        lua_setfield(L, -2, cn[i]);
+    }
+    lua_pushnumber(L, s->nnz_L);
+    lua_setfield(L, -2, "nnz_L");
+    lua_setiuservalue(L, idx, 2);
+}
+
 /* Model:modal{count=, range={f1,f2}, shift=, damping=, enrich=, block=, tol=, sturm=,
  * check=} */
 static int m_modal(lua_State *L)
@@ -261,6 +286,7 @@ static int m_modal(lua_State *L)
     u->m = r.modes, u->eq_node = r.eq_node, u->eq_dof = r.eq_dof, u->nnodes = r.nnodes;
     r.modes = NULL, r.eq_node = NULL, r.eq_dof = NULL;   /* now the userdata's */
     trunc_publish(L, ui, &r.trunc);   /* (raises only when Lua runs out of memory) */
+    stats_publish(L, ui, &r.stats);
     bl_modal_run_result_free(ctx, &r, 0);
     lua_settop(L, ui);
     return 1;
@@ -550,6 +576,7 @@ static int modes_index(lua_State *L)
     else if (!strcmp(k, "orth_error")) lua_pushnumber(L, m->orth_err);
     else if (!strcmp(k, "sturm_count")) lua_pushinteger(L, m->sturm_count);
     else if (!strcmp(k, "truncation")) lua_getiuservalue(L, 1, 1);
+    else if (!strcmp(k, "stats")) lua_getiuservalue(L, 1, 2);
     else if (!strcmp(k, "max_residual")) {
         double r = 0;
         for (int j = 0; j < m->nmodes; j++) r = fmax(r, m->resid[j]);

@@ -25,6 +25,7 @@
 
 #include "modal_internal.h"
 #include "progress.h"
+#include "spmm.h"
 
 void bl_modal_opts_default(bl_modal_opts *o)
 {
@@ -665,12 +666,24 @@ static int modal_finish(bl_modal_work *w, const bl_modal_opts *o, cholmod_sparse
 {
     int st = modal_pack(w, o, lam, X, 0, nret, q, out);
     if (st) return st;
-    if (o->sturm && nret > 0) {
+    if (o->sturm && nret > 0 && w->range_n >= 0) {
+        /* range mode: the inertia at s = (2 pi fmax)^2 that gave the count already proves
+         * completeness when exactly that many computed pairs lie below s (each pair is a
+         * converged eigenpair, M-orthogonal to the others) -- no second factorization */
+        int held = 0;
+        for (int j = 0; j < nfound; j++) held += lam[j] < w->range_s;
+        st = bl_modal_sturm_verdict(w->ctx, *out, w->range_s, w->range_n, held);
+        if (st) {
+            bl_modes_free(out);
+            return st;
+        }
+    } else if (o->sturm && nret > 0) {
         double t0 = bl_time_now();
         const int *perm = w->L && w->L->Perm && w->L->n == K->nrow ? w->L->Perm : NULL;
         st = bl_modal_check_complete_perm(w->ctx, w->cc, K, M, *out,
                                           nret < nfound ? lam[nret] : -1, perm);
         w->stats->t_sturm += bl_time_now() - t0;
+        w->stats->nsturm++;
         if (st) {
             bl_modes_free(out);
             return st;
@@ -697,9 +710,14 @@ static int modal_finish(bl_modal_work *w, const bl_modal_opts *o, cholmod_sparse
 static int modal_range_count(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
                              const bl_modal_opts *o, int *count)
 {
-    double t0 = bl_time_now();
-    int st = bl_sturm_count(w->ctx, w->cc, K, M, pow(2 * M_PI * o->fmax, 2), count, NULL);
+    double t0 = bl_time_now(), s = pow(2 * M_PI * o->fmax, 2);
+    int st = bl_sturm_count(w->ctx, w->cc, K, M, s, count, NULL);
     w->stats->t_sturm += bl_time_now() - t0;
+    w->stats->nsturm++;
+    if (!st) {
+        w->range_s = s;
+        w->range_n = *count;
+    }
     return st;
 }
 
@@ -713,6 +731,24 @@ static void modal_stats_publish(bl_ctx *ctx, const bl_modal_stats *s)
     bl_ctx_stat_set(ctx, "modal.t_total", s->t_total);
     bl_ctx_stat_set(ctx, "modal.nsolve_cols", s->nsolve_cols);
     bl_ctx_stat_set(ctx, "modal.nrestart", s->nrestart);
+    bl_ctx_stat_set(ctx, "modal.t_mmul", s->t_mmul);
+    bl_ctx_stat_set(ctx, "modal.t_resid", s->t_resid);
+    bl_ctx_stat_set(ctx, "modal.nmmul_cols", s->nmmul_cols);
+    bl_ctx_stat_set(ctx, "modal.nsturm", s->nsturm);
+    bl_ctx_stat_set(ctx, "modal.threads", s->threads);
+}
+
+/* One line that says where the time went (unless ctx is quiet): every phase of
+ * bl_modal_stats, so a user sees it without asking for modes.stats. */
+static void modal_stats_line(bl_ctx *ctx, FILE *out, const bl_modes *m, const bl_modal_stats *s)
+{
+    if (ctx->quiet) return;
+    fprintf(out ? out : stderr, "modal: %d modes in %.2f s (%d threads): factor %.2f s, %d "
+            "right-hand sides %.2f s (%.2f per mode), products %.2f s, orthogonalization "
+            "%.2f s, Rayleigh-Ritz %.2f s, residuals %.2f s, Sturm %.2f s (%d LDL^T)\n",
+            m->nmodes, s->t_total, s->threads, s->t_factor, s->nsolve_cols, s->t_solve,
+            m->nmodes > 0 ? (double)s->nsolve_cols / m->nmodes : 0.0, s->t_mmul, s->t_orth,
+            s->t_rr, s->t_resid, s->t_sturm, s->nsturm);
 }
 
 static int modal_truncation_hook(bl_modal_work *w, const bl_modal_opts *o, bl_modes *m)
@@ -773,6 +809,7 @@ int bl_modal_solve(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, cholmod_s
     if (st) return st;
     if (!stats) stats = &local;
     memset(stats, 0, sizeof *stats);
+    stats->threads = bl_spmm_threads();
     double t0 = bl_time_now();
     bl_modal_work_init(&w, ctx, cc, (int)K->nrow, o->shift_set ? o->shift : 0.0, stats);
     w.K = K;
@@ -782,5 +819,6 @@ int bl_modal_solve(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, cholmod_s
     stats->t_total = bl_time_now() - t0;
     bl_ctx_stat_get(ctx, "modal.sturm_min_pivot", &stats->sturm_min_pivot);
     modal_stats_publish(ctx, stats);
+    if (!st) modal_stats_line(ctx, o->progress_out, *out, stats);
     return st;
 }

@@ -63,6 +63,9 @@ typedef struct bl_modal_stats {
     double t_factor, t_solve, t_orth, t_rr, t_sturm, t_resid, t_total;  /* [s] */
     double t_mmul;        /* sparse products with M and K inside the iteration [s] */
     int nsolve_cols;      /* right-hand sides solved */
+    int nmmul_cols;       /* columns multiplied by M or K (sparse products) */
+    int threads;          /* threads of the BLAS and of the sparse products */
+    int nsturm;           /* inertia factorizations (LDL^T of K - s M) made */
     int nrestart;         /* thick restarts */
     int purified;         /* 1 if the purification step ran */
     int nreorth;          /* blocks that needed a second Gram-Schmidt pass */

@@ -23,7 +23,11 @@ typedef struct bl_modal_work {
     double *Z;               /* n x zcols scratch (M X, Gram products) */
     int zcols;
     cholmod_dense *X, *Y, *E; /* cholmod_solve2 workspaces (owned) */
+    double *sw;              /* bl_spmm_sym workspace (owned), swn doubles */
+    size_t swn;
     uint64_t rng;            /* xorshift64* state: reproducible start blocks */
+    double range_s;          /* range mode: (2 pi fmax)^2 and the number of eigenvalues */
+    int range_n;             /*   below it by inertia (-1: not a range solve) */
     bl_modal_stats *stats;   /* borrowed, accumulates timings */
 } bl_modal_work;
 
@@ -70,6 +74,10 @@ int bl_sturm_count_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, chol
                         double s, int method, const int *perm, int *count, double *min_pivot);
 int bl_modal_check_complete_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
                                  cholmod_sparse *M, bl_modes *m, double next, const int *perm);
+/* The Sturm verdict: cnt eigenvalues lie below s by inertia and the modes hold `held` pairs
+ * below s; records sturm_count/sturm_shift in m, BL_ESTATE naming the missed or spurious
+ * number when they differ. */
+int bl_modal_sturm_verdict(bl_ctx *ctx, bl_modes *m, double s, int cnt, int held);
 /* Dense path (n <= BL_MODAL_DENSE_MAX): every finite eigenpair (ascending). */
 int bl_modal_dense(bl_modal_work *w, int want, int *nfound, double **lam, double **X);
 /* Enrichment with the work's factorization (see bl_modal_enrich). */

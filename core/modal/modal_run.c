@@ -177,7 +177,7 @@ int bl_modal_run(bl_ctx *ctx, const bl_model *m, const bl_modal_run_opts *o,
     }
     so.enrich = eq;
     so.fingerprint = bl_modal_fingerprint(m);
-    if (!st) st = bl_modal_solve(ctx, &a->cc, a->K, a->M, &so, &r->modes, NULL);
+    if (!st) st = bl_modal_solve(ctx, &a->cc, a->K, a->M, &so, &r->modes, &r->stats);
     if (!st) st = damping_apply(o, a, r->modes);
     if (!st) st = copy_map(ctx, a->dof, r);
     if (!st && r->trunc.nf > 0) trunc_summarize(&r->trunc, r->modes);

@@ -57,6 +57,7 @@ typedef struct bl_modal_run_result {
     int *eq_node;              /* [neq] node of each equation (-1: internal DOF), owned */
     unsigned char *eq_dof;     /* [neq] its DOF 0..5, owned */
     bl_modal_truncation_report trunc;
+    bl_modal_stats stats;      /* timings and counts of the solve (modes.stats) */
 } bl_modal_run_result;
 
 /* Run the workflow for model m.  On success r->modes and the arrays are set (free the

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "progress.h"
+#include "spmm.h"
 
 void bl_modal_work_init(bl_modal_work *w, bl_ctx *ctx, cholmod_common *cc, int n, double sigma,
                         bl_modal_stats *stats)
@@ -23,6 +24,7 @@ void bl_modal_work_init(bl_modal_work *w, bl_ctx *ctx, cholmod_common *cc, int n
     w->n = n;
     w->sigma = sigma;
     w->rng = 0x9E3779B97F4A7C15ULL;
+    w->range_n = -1;
     w->stats = stats;
 }
 
@@ -33,6 +35,9 @@ void bl_modal_work_free(bl_modal_work *w)
     if (w->Y) cholmod_free_dense(&w->Y, w->cc);
     if (w->E) cholmod_free_dense(&w->E, w->cc);
     bl_free(w->ctx, w->Z);
+    bl_free(w->ctx, w->sw);
+    w->sw = NULL;
+    w->swn = 0;
     w->Z = NULL;
     w->zcols = 0;
 }
@@ -134,16 +139,28 @@ static void dwrap(cholmod_dense *d, double *x, size_t nrow, size_t ncol)
 
 int bl_modal_mmul(bl_modal_work *w, cholmod_sparse *A, const double *X, double *Y, int k)
 {
-    cholmod_dense xd, yd;
-    double one[2] = {1, 0}, zero[2] = {0, 0};
-    dwrap(&xd, (double *)X, (size_t)w->n, (size_t)k);
-    dwrap(&yd, Y, (size_t)w->n, (size_t)k);
     double t0 = bl_time_now();
-    int ok = cholmod_sdmult(A, 0, one, zero, &xd, &yd, w->cc);
+    if (A->stype != 0 && A->itype == CHOLMOD_INT && A->xtype == CHOLMOD_REAL &&
+        A->dtype == CHOLMOD_DOUBLE && A->packed && (int)A->nrow == w->n) {
+        size_t need = bl_spmm_work_size(w->n, k);   /* threaded kernel (spmm.h) */
+        if (need > w->swn) {
+            double *s = bl_realloc(w->ctx, w->sw, sizeof(double) * need);
+            if (!s) return BL_ENOMEM;
+            w->sw = s;
+            w->swn = need;
+        }
+        bl_spmm_sym(A, X, Y, k, w->sw);
+    } else {
+        cholmod_dense xd, yd;
+        double one[2] = {1, 0}, zero[2] = {0, 0};
+        dwrap(&xd, (double *)X, (size_t)w->n, (size_t)k);
+        dwrap(&yd, Y, (size_t)w->n, (size_t)k);
+        if (!cholmod_sdmult(A, 0, one, zero, &xd, &yd, w->cc))
+            return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: sparse product failed (CHOLMOD "
+                                "status %d)", w->cc->status);
+    }
     w->stats->t_mmul += bl_time_now() - t0;
-    if (!ok)
-        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: sparse product failed (CHOLMOD status "
-                            "%d)", w->cc->status);
+    w->stats->nmmul_cols += k;
     return BL_OK;
 }
 

@@ -223,15 +223,20 @@ int bl_modal_check_complete_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse
         if (st == BL_ESINGULAR) s += 1e-6 * scale;   /* s hit an eigenvalue: nudge it */
     }
     if (st) return st;
+    return bl_modal_sturm_verdict(ctx, m, s, cnt, m->nmodes);
+}
+
+int bl_modal_sturm_verdict(bl_ctx *ctx, bl_modes *m, double s, int cnt, int held)
+{
     m->sturm_count = cnt;
     m->sturm_shift = s;
-    if (cnt == m->nmodes) return BL_OK;
+    if (cnt == held) return BL_OK;
     double f = s > 0 ? sqrt(s) / (2 * M_PI) : 0;
-    if (cnt > m->nmodes)
+    if (cnt > held)
         return bl_ctx_error(ctx, BL_ESTATE, "Sturm check: %d eigenvalues lie below s = %.10g "
                             "(%.6g Hz) but the modes hold %d: %d mode(s) missed", cnt, s, f,
-                            m->nmodes, cnt - m->nmodes);
+                            held, cnt - held);
     return bl_ctx_error(ctx, BL_ESTATE, "Sturm check: only %d eigenvalues lie below s = %.10g "
                         "(%.6g Hz) but the modes hold %d: %d spurious or duplicated mode(s)",
-                        cnt, s, f, m->nmodes, m->nmodes - cnt);
+                        cnt, s, f, held, held - cnt);
 }

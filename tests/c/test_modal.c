@@ -6,6 +6,7 @@
  * demand.  Every run must also
  * give residuals <= 1e-8, Phi^T M Phi = I to 1e-10 and pass its Sturm check.
  */
+#include <cblas.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +14,9 @@
 #include "bl_test.h"
 #include "modal.h"
 #include "test_modal_mats.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 static cholmod_common cc;
 static bl_ctx *ctx;
@@ -226,6 +230,94 @@ static void test_purify_modes(void)
     trip_free(&tm);
 }
 
+/* Range mode proves completeness with the inertia that gave the count: one LDL^T in all
+ * (stats.nsturm), Sturm shift = (2 pi fmax)^2; the count mode on the same pencil still
+ * needs its own (one) and returns the same pairs. */
+static void test_range_inertia(void)
+{
+    int N = 2500;
+    trip tk, tm;
+    rod1d(N, 0, 0, &tk, &tm);
+    cholmod_sparse *K = trip_to_sparse(&tk, &cc), *M = trip_to_sparse(&tm, &cc);
+    bl_modal_opts o;
+    bl_modal_opts_default(&o);
+    o.count = 0;
+    o.fmax = 12.3;
+    bl_modes *m = NULL, *c = NULL;
+    bl_modal_stats s;
+    ASSERT_EQ_INT(bl_modal_solve(ctx, &cc, K, M, &o, &m, &s), 0);
+    ASSERT_EQ_INT(s.nsturm, 1);
+    if (m) {
+        ASSERT_NEAR(m->sturm_shift, pow(2 * M_PI * 12.3, 2), 1e-15);
+        ASSERT_EQ_INT(m->sturm_count, m->nmodes);
+        o.count = m->nmodes;
+        o.fmax = 0;
+        ASSERT_EQ_INT(bl_modal_solve(ctx, &cc, K, M, &o, &c, &s), 0);
+        ASSERT_EQ_INT(s.nsturm, 1);
+        for (int k = 0; c && k < m->nmodes; k++) ASSERT_NEAR(m->lambda[k], c->lambda[k], 1e-12);
+    }
+    bl_modes_free(&m);
+    bl_modes_free(&c);
+    cholmod_free_sparse(&K, &cc);
+    cholmod_free_sparse(&M, &cc);
+    trip_free(&tk);
+    trip_free(&tm);
+}
+
+/* One thread or two (OpenBLAS in the factorization, solves and Gram-Schmidt; OpenMP in the
+ * sparse products): the same modes -- eigenvalues to rounding, eigenvectors equal up to
+ * sign, the same Sturm count. */
+static void test_threads(void)
+{
+    trip tk, tm;
+    rod1d(3000, 0, 0, &tk, &tm);   /* distinct eigenvalues: every vector is defined */
+    cholmod_sparse *K = trip_to_sparse(&tk, &cc), *M = trip_to_sparse(&tm, &cc);
+    bl_modes *m[2] = {NULL, NULL};
+    bl_modal_stats s[2];
+    for (int t = 0; t < 2; t++) {
+        openblas_set_num_threads(t + 1);
+#ifdef _OPENMP
+        omp_set_num_threads(t + 1);
+#endif
+        bl_modal_opts o;
+        bl_modal_opts_default(&o);
+        o.count = 30;
+        ASSERT_EQ_INT(bl_modal_solve(ctx, &cc, K, M, &o, &m[t], &s[t]), 0);
+    }
+    ASSERT_EQ_INT(s[1].threads, 2);
+    if (m[0] && m[1]) {
+        ASSERT_EQ_INT(m[0]->nmodes, m[1]->nmodes);
+        ASSERT_EQ_INT(m[0]->sturm_count, m[1]->sturm_count);
+        for (int k = 0; k < m[0]->nmodes && k < m[1]->nmodes; k++)
+            ASSERT_NEAR(m[0]->lambda[k], m[1]->lambda[k], 1e-11);
+        /* non-repeated eigenvalues: the vectors agree up to sign */
+        int n = m[0]->ndof, checked = 0;
+        for (int k = 0; k + 1 < m[0]->nmodes; k++) {
+            double gap = fmin(k > 0 ? m[0]->lambda[k] - m[0]->lambda[k - 1] : INFINITY,
+                              m[0]->lambda[k + 1] - m[0]->lambda[k]);
+            if (gap < 1e-6 * m[0]->lambda[k]) continue;
+            const double *a = m[0]->phi + (size_t)k * n, *b = m[1]->phi + (size_t)k * n;
+            double sg = cblas_ddot(n, a, 1, b, 1) < 0 ? -1 : 1, d = 0, na = 0;
+            for (int i = 0; i < n; i++) d = fmax(d, fabs(a[i] - sg * b[i])), na = fmax(na, fabs(a[i]));
+            ASSERT_TRUE(d <= 1e-7 * na);
+            checked++;
+        }
+        ASSERT_TRUE(checked >= 25);
+        printf("threads 1 vs 2: %d modes, %d single vectors equal up to sign\n", m[0]->nmodes,
+               checked);
+    }
+    openblas_set_num_threads(1);
+#ifdef _OPENMP
+    omp_set_num_threads(1);
+#endif
+    bl_modes_free(&m[0]);
+    bl_modes_free(&m[1]);
+    cholmod_free_sparse(&K, &cc);
+    cholmod_free_sparse(&M, &cc);
+    trip_free(&tk);
+    trip_free(&tm);
+}
+
 int main(void)
 {
     ctx = bl_ctx_new();
@@ -239,6 +331,8 @@ int main(void)
     test_tensor(2, 60, 40);
     test_tensor(3, 16, 50);
     test_range();
+    test_range_inertia();
+    test_threads();
     test_free_shift(2000);
     test_free_shift(300);
     test_purify_modes();
