@@ -23,9 +23,34 @@ bl_ctx *bl_ctx_new(void)
     return c;
 }
 
+/* The context armed by bl_ctx_fail_alloc_after (tests only): the one allocator hooks of
+ * libraries without a per-call context (CHOLMOD) count against.  The only global of core. */
+static bl_ctx *fault_ctx;
+
+void bl_ctx_fail_alloc_after(bl_ctx *ctx, long n)
+{
+    if (!ctx) return;
+    ctx->fault_countdown = n > 0 ? n : 0;
+    ctx->fault_hits = ctx->fault_lib_hits = 0;
+    if (n > 0) fault_ctx = ctx;
+    else if (fault_ctx == ctx) fault_ctx = NULL;
+}
+
+bl_ctx *bl_ctx_fault_context(void) { return fault_ctx; }
+
+int bl_ctx_fault_tick(bl_ctx *ctx, int lib)
+{
+    if (!ctx || ctx->fault_countdown <= 0) return 0;
+    if (--ctx->fault_countdown > 0) return 0;
+    ctx->fault_hits++;
+    if (lib) ctx->fault_lib_hits++;
+    return 1;
+}
+
 void bl_ctx_free(bl_ctx **ctx)
 {
     if (!ctx || !*ctx) return;
+    if (fault_ctx == *ctx) fault_ctx = NULL;
     free(*ctx);
     *ctx = NULL;
 }
@@ -154,6 +179,11 @@ void *bl_malloc(bl_ctx *ctx, size_t size)
         bl_ctx_error(ctx, BL_ENOMEM, "allocation of %zu bytes is too large", size);
         return NULL;
     }
+    if (bl_ctx_fault_tick(ctx, 0)) {
+        bl_ctx_error(ctx, BL_ENOMEM, "out of memory allocating %zu bytes (injected failure)",
+                     size);
+        return NULL;
+    }
     unsigned char *p = malloc(size + BL_HDR);
     if (!p) {
         bl_ctx_error(ctx, BL_ENOMEM, "out of memory allocating %zu bytes", size);
@@ -183,6 +213,11 @@ void *bl_realloc(bl_ctx *ctx, void *ptr, size_t size)
     memcpy(&old, base, sizeof old);
     if (size > (size_t)-1 - BL_HDR) {
         bl_ctx_error(ctx, BL_ENOMEM, "allocation of %zu bytes is too large", size);
+        return NULL;
+    }
+    if (bl_ctx_fault_tick(ctx, 0)) {
+        bl_ctx_error(ctx, BL_ENOMEM, "out of memory growing a block to %zu bytes (injected "
+                     "failure)", size);
         return NULL;
     }
     unsigned char *p = realloc(base, size + BL_HDR);

@@ -45,6 +45,9 @@ struct bl_ctx {
     int verbose;
     /* allocation accounting (bytes) */
     size_t alloc_current, alloc_peak, alloc_count;
+    /* failure injection (tests only, bl_ctx_fail_alloc_after): allocations left before the
+     * one that fails (0: disarmed), and how many failures were injected since arming */
+    long fault_countdown, fault_hits, fault_lib_hits;  /* lib: of those, CHOLMOD's */
     /* named statistics: the last values of timings, counts, residuals of the latest run */
     int nstats;
     char stat_name[BL_STAT_MAX][32];
@@ -110,6 +113,25 @@ void bl_free(bl_ctx *ctx, void *p);
  * BL_ENOMEM and a message naming `what` a negative need or one beyond INT_MAX entries or
  * SIZE_MAX bytes (counts read from files or given by users cannot overflow here). */
 int bl_grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz, const char *what);
+
+/* Failure injection, for tests (SQLite's "malloc failure" testing): the n-th counted
+ * allocation from now (n >= 1: bl_malloc, bl_calloc, bl_realloc, bl_grow, and CHOLMOD's own
+ * allocations, see below) fails as if the system were out of memory: NULL and BL_ENOMEM with
+ * the message "out of memory allocating .. bytes (injected failure)"; the allocations after
+ * it succeed again (one shot), so an error that is not propagated shows up as a run that
+ * "succeeds" with ctx->fault_hits > 0 (CHOLMOD recovers from some failures itself, e.g. by
+ * trying another ordering: fault_lib_hits).  n = 0 disarms.  Arming clears the counts.
+ * CHOLMOD (SuiteSparse 5: one process-wide SuiteSparse_config allocator, no per-call
+ * context) is routed through the same countdown while a context is armed: the most recently
+ * armed context is the process's fault context (bl_ctx_fault_context) and
+ * bl_ctx_fault_tick() is what the allocator hooks of core/fe (bl_cholmod_hooks, assembly.h)
+ * call.  Not thread-safe; never armed outside tests. */
+void bl_ctx_fail_alloc_after(bl_ctx *ctx, long n);
+/* The armed context (NULL when none). */
+bl_ctx *bl_ctx_fault_context(void);
+/* One allocation attempt on ctx (lib = 1: by a library's allocator hook): returns 1 (and
+ * counts the hit) when it must fail. */
+int bl_ctx_fault_tick(bl_ctx *ctx, int lib);
 
 /* Wall-clock seconds (monotonic) for timings. */
 double bl_time_now(void);

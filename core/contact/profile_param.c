@@ -195,7 +195,7 @@ int bl_profile_write(bl_ctx *ctx, const bl_profile *p, const char *path, double 
                      int simpack)
 {
     bl_out *o = bl_out_open(ctx, path);
-    if (!o) return BL_EIO;
+    if (!o) return ctx->status < 0 ? ctx->status : BL_EIO;   /* BL_ENOMEM stays */
     FILE *f = bl_out_file(o);
     if (simpack)
         fprintf(f, "header.begin\n  version = 1\n  type = %d\nheader.end\nspline.begin\n"

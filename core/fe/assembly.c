@@ -336,6 +336,7 @@ int bl_assembly_new(bl_ctx *ctx, const bl_model *m, bl_assembly **out)
     if (!A) return BL_ENOMEM;
     A->ctx = ctx;
     A->model = m;
+    bl_cholmod_hooks();
     cholmod_start(&A->cc);
     A->cc.print = 0;
     A->cc.error_handler = NULL;
@@ -383,7 +384,7 @@ static cholmod_sparse *new_matrix(bl_assembly *A)
     cholmod_sparse *S = cholmod_allocate_sparse((size_t)n, (size_t)n, (size_t)A->nnz, 1, 1, 1,
                                                 CHOLMOD_REAL, &A->cc);
     if (!S) {
-        bl_ctx_error(A->ctx, BL_ENOMEM, "assembly: cannot allocate a %d x %d matrix with %lld "
+        bl_ctx_error(A->ctx, BL_ENOMEM, "assembly: out of memory for a %d x %d matrix with %lld "
                      "nonzeros", n, n, (long long)A->nnz);
         return NULL;
     }

@@ -68,6 +68,17 @@ int bl_assembly_element_matrices(const bl_assembly *a, int el, double *K, double
  * bl_assembly_element_dofs.  K is 27x27 row-major. */
 int bl_assembly_coupling_matrix(const bl_assembly *a, int k, int *code, int *node6, double *K);
 
+/* Route CHOLMOD's allocations through the context's failure injection (cholmod_hooks.c;
+ * forwards to malloc/free unless a test armed a context).  Idempotent; bl_assembly_new
+ * calls it before cholmod_start. */
+void bl_cholmod_hooks(void);
+/* cholmod_solve(sys, L, B) without the library's crash when its workspace allocation fails
+ * (cholmod_hooks.c): NULL with cc->status set on failure. */
+cholmod_dense *bl_cholmod_solve(int sys, cholmod_factor *L, cholmod_dense *B,
+                                cholmod_common *cc);
+/* cc->status in words for a message ("out of memory", "not positive definite", ...). */
+const char *bl_cholmod_why(const cholmod_common *cc);
+
 /* y = A x for a symmetric upper-stored matrix of this assembly (x, y of length neq). */
 void bl_assembly_symv(const cholmod_sparse *A, const double *x, double *y);
 

@@ -138,8 +138,9 @@ static int subspace_count(bl_assembly *a, cholmod_factor *L, int b, double tau, 
     }
     for (int it = 0; it < 6 && !st; it++) {
         orthonormalise(X->x, n, b);
-        cholmod_dense *Y = cholmod_solve(CHOLMOD_A, L, X, cc);
-        if (!Y) st = bl_ctx_error(a->ctx, BL_ENOMEM, "rigid-body check: solve failed");
+        cholmod_dense *Y = bl_cholmod_solve(CHOLMOD_A, L, X, cc);
+        if (!Y) st = bl_ctx_error(a->ctx, BL_ENOMEM, "rigid-body check: solve failed: %s",
+                                  bl_cholmod_why(cc));
         cholmod_free_dense(&X, cc);
         X = Y;
     }
@@ -186,7 +187,10 @@ static int count_rigid(bl_assembly *a, cholmod_factor *L, double dmax, int *coun
      * the count exact once the block holds the null space. */
     const double sigma = 1e-10 * dmax, tau = 1e-12 * dmax;
     double beta[2] = {sigma, 0};
-    if (!cholmod_factorize_p(a->K, beta, NULL, 0, L, &a->cc) || a->cc.status != CHOLMOD_OK)
+    if (!cholmod_factorize_p(a->K, beta, NULL, 0, L, &a->cc) || a->cc.status < CHOLMOD_OK)
+        return bl_ctx_error(a->ctx, BL_ENOMEM, "rigid-body check: the factorization of K + "
+                            "sigma I failed: %s", bl_cholmod_why(&a->cc));
+    if (a->cc.status != CHOLMOD_OK)
         return bl_static_count_below(a, 1e-12 * dmax, count, col); /* should not happen */
     int b = 8, n = a->dof->neq;
     for (;;) {
@@ -223,14 +227,14 @@ int bl_static_check(bl_assembly *a, cholmod_factor **Lout, int *nrigid)
     cc->final_ll = 1;
     double t0 = bl_time_now();
     cholmod_factor *L = cholmod_analyze(a->K, cc);
-    if (!L) return bl_ctx_error(a->ctx, BL_ENOMEM, "CHOLMOD analyze failed (status %d)",
-                                cc->status);
+    if (!L) return bl_ctx_error(a->ctx, BL_ENOMEM, "static: the ordering of K (%d DOF) failed: "
+                                "%s", a->dof->neq, bl_cholmod_why(cc));
     cholmod_factorize(a->K, L, cc);
     int failed = cc->status == CHOLMOD_NOT_POSDEF;
     if (cc->status < CHOLMOD_OK) {
         cholmod_free_factor(&L, cc);
-        return bl_ctx_error(a->ctx, BL_ENOMEM, "CHOLMOD factorization failed (status %d)",
-                            cc->status);
+        return bl_ctx_error(a->ctx, BL_ENOMEM, "static: the factorization of K (%d DOF) "
+                            "failed: %s", a->dof->neq, bl_cholmod_why(cc));
     }
     int col = failed && L->minor < L->n ? ((int *)L->Perm)[L->minor] : -1;
     double rc = failed ? 0 : cholmod_rcond(L, cc);
@@ -256,7 +260,11 @@ int bl_static_check(bl_assembly *a, cholmod_factor **Lout, int *nrigid)
     if (nrigid) *nrigid = cnt;
     if (c2 >= 0) col = c2;
     if (cnt == 0 && !failed) { /* ill-conditioned but definite: factor K again, go on */
-        cholmod_factorize(a->K, L, cc);
+        if (!cholmod_factorize(a->K, L, cc) || cc->status < CHOLMOD_OK) {
+            cholmod_free_factor(&L, cc);
+            return bl_ctx_error(a->ctx, BL_ENOMEM, "static: the factorization of K failed: %s",
+                                bl_cholmod_why(cc));
+        }
         if (Lout) *Lout = L;
         else cholmod_free_factor(&L, cc);
         return BL_OK;
@@ -317,11 +325,12 @@ static int solve_with(bl_assembly *a, cholmod_factor *L, bl_static_result *r)
     cholmod_common *cc = &a->cc;
     int n = a->dof->neq;
     cholmod_dense *b = cholmod_allocate_dense((size_t)n, 1, (size_t)n, CHOLMOD_REAL, cc);
-    if (!b) return bl_ctx_error(a->ctx, BL_ENOMEM, "static: cannot allocate the load vector");
+    if (!b) return bl_ctx_error(a->ctx, BL_ENOMEM, "static: out of memory for the load vector");
     memcpy(b->x, a->f, (size_t)n * sizeof(double));
-    cholmod_dense *x = cholmod_solve(CHOLMOD_A, L, b, cc);
+    cholmod_dense *x = bl_cholmod_solve(CHOLMOD_A, L, b, cc);
     cholmod_free_dense(&b, cc);
-    if (!x) return bl_ctx_error(a->ctx, BL_ENOMEM, "static: CHOLMOD solve failed");
+    if (!x) return bl_ctx_error(a->ctx, BL_ENOMEM, "static: the solve failed: %s",
+                                bl_cholmod_why(cc));
     double *u = x->x, *Ku = bl_malloc(a->ctx, (size_t)n * sizeof(double));
     if (!Ku) {
         cholmod_free_dense(&x, cc);

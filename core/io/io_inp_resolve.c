@@ -262,7 +262,8 @@ static int make_parts(inp *p)
                 variant = p->el[j].kind == K_C3D8I ? BL_HEX_INCOMPATIBLE : BL_HEX_FULL;
                 break;
             }
-        if (bl_model_add_part(p->m, p->parts[i], variant) < 0) return BL_EINVAL;
+        int ip = bl_model_add_part(p->m, p->parts[i], variant);
+        if (ip < 0) return ip;   /* BL_ENOMEM stays BL_ENOMEM (found by test_fault_inject) */
     }
     return BL_OK;
 }

@@ -359,7 +359,7 @@ int bl_io_write_inp(const bl_model *m, const char *path)
     int st = check_names(m);
     if (!st) st = make_groups(&w);
     bl_out *o = st ? NULL : bl_out_open(m->ctx, path);
-    if (!st && !o) st = BL_EIO;
+    if (!st && !o) st = m->ctx->status < 0 ? m->ctx->status : BL_EIO;   /* BL_ENOMEM stays */
     if (o) {
         w.f = bl_out_file(o);
         fprintf(w.f, "** %s: written by ballast (%d nodes, %d elements)\n*HEADING\nballast model\n",

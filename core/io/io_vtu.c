@@ -203,7 +203,7 @@ int bl_io_write_vtu(const bl_model *m, const char *path, const bl_io_field *fiel
         write_vtu_body(bl_out_file(o), m, a, n, npd, binary);
         st = bl_out_close(o, 1);
     } else {
-        st = BL_EIO;
+        st = m->ctx->status < 0 ? m->ctx->status : BL_EIO;   /* BL_ENOMEM stays */
     }
     for (int i = 0; i < n; i++) bl_free(m->ctx, a[i].owned);
     return st;
@@ -217,7 +217,7 @@ int bl_io_write_pvd(bl_ctx *ctx, const char *path, const char *const *files,
             return bl_ctx_error(ctx, BL_EINVAL, "pvd '%s': entry %d needs a file name and a "
                                 "finite time", path, i + 1);
     bl_out *o = bl_out_open(ctx, path);
-    if (!o) return BL_EIO;
+    if (!o) return ctx->status < 0 ? ctx->status : BL_EIO;   /* BL_ENOMEM stays */
     FILE *f = bl_out_file(o);
     fprintf(f, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
             "byte_order=\"%s\">\n<Collection>\n", is_little_endian() ? "LittleEndian" :

@@ -178,7 +178,14 @@ int bl_mbs_add_ffr(bl_mbs *s, const char *name, const bl_ffr_data *d, int fixed_
     b->nv = fixed_frame ? n : 6 + n;
     b->init = bl_calloc(s->ctx, (size_t)(b->nq + b->nv), sizeof(double));
     if (!fixed_frame) b->Mb = bl_calloc(s->ctx, (size_t)(6 + n) * (6 + n), sizeof(double));
-    if (!b->init || (!fixed_frame && !b->Mb)) return BL_ENOMEM;
+    if (!b->init || (!fixed_frame && !b->Mb)) {
+        /* the body is not counted yet (nb): free what it holds here (test_fault_inject) */
+        bl_free(s->ctx, b->init);
+        bl_free(s->ctx, b->Mb);
+        b->init = b->Mb = NULL;
+        bl_ffr_free(s->ctx, &b->ffr);
+        return BL_ENOMEM;
+    }
     int oq = fixed_frame ? 0 : 7, ov = b->nq + (fixed_frame ? 0 : 6);
     if (!fixed_frame) {
         memcpy(b->init, b->R0, 3 * sizeof(double));
