@@ -514,9 +514,11 @@ int bl_assembly_build(bl_assembly *A, unsigned what)
     int grav = m->gravity[0] != 0 || m->gravity[1] != 0 || m->gravity[2] != 0;
     int pres = doF && any_prescribed(A->dof);
     if (doF) {
+        int st = bl_assembly_check_loads(A);
+        if (st) return st;
         memset(A->f, 0, (size_t)A->dof->neq * sizeof(double));
         memset(A->fc, 0, (size_t)(A->dof->nc + 1) * sizeof(double));
-        int st = nodal_loads(A);
+        st = nodal_loads(A);
         if (st) return st;
     }
     int needK = (what & (BL_ASM_K | BL_ASM_C)) || pres;
@@ -532,6 +534,15 @@ int bl_assembly_build(bl_assembly *A, unsigned what)
         }
         int st = element_assembled(A, e, code, node6, needK ? Ke : NULL, needM ? Me : NULL,
                                    (what & BL_ASM_C) ? Ce : NULL, &nd);
+        if (!st) {   /* a NaN or infinity is reported here, by element (assembly_check.c) */
+            int nn2 = nd * nd;
+            if (needK && !bl_assembly_finite(Ke, nn2))
+                st = bl_assembly_nonfinite_element(A, e, "stiffness");
+            else if (needM && !bl_assembly_finite(Me, nn2))
+                st = bl_assembly_nonfinite_element(A, e, "mass");
+            else if ((what & BL_ASM_C) && !bl_assembly_finite(Ce, nn2))
+                st = bl_assembly_nonfinite_element(A, e, "damping");
+        }
         if (st) {
             bl_progress_end(&pg);
             return st;

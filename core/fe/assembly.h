@@ -79,6 +79,15 @@ cholmod_dense *bl_cholmod_solve(int sys, cholmod_factor *L, cholmod_dense *B,
 /* cc->status in words for a message ("out of memory", "not positive definite", ...). */
 const char *bl_cholmod_why(const cholmod_common *cc);
 
+/* Numerical faults (assembly_check.c), used by bl_assembly_build: 1 if the n entries of E
+ * sum to a finite value; the BL_EINVAL message for element el whose `what` ("stiffness",
+ * "mass", "damping") matrix is not finite, naming the element, its part and the non-finite
+ * material/section/spring/mass value or node coordinate; non-finite nodal loads, gravity or
+ * prescribed values (BL_EINVAL naming the node and DOF). */
+int bl_assembly_finite(const double *E, int n);
+int bl_assembly_nonfinite_element(const bl_assembly *a, int el, const char *what);
+int bl_assembly_check_loads(const bl_assembly *a);
+
 /* y = A x for a symmetric upper-stored matrix of this assembly (x, y of length neq). */
 void bl_assembly_symv(const cholmod_sparse *A, const double *x, double *y);
 

@@ -4,11 +4,13 @@
  * one user force element, the static start, the run loop with progress bar and Ctrl-C, the
  * probes, energy balance and history.  Theory: docs/theory/sim.md.
  */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "element.h"
+#include "membudget.h"
 #include "sim_internal.h"
 
 /* ---- life cycle ---------------------------------------------------------------------- */
@@ -701,8 +703,31 @@ int bl_sim_run(bl_sim *s, double t_end)
     int st = s->ready ? 0 : bl_sim_init(s, &s->o);
     if (st) return st;
     double t0 = s->mbs->t, h = s->o.dt;
-    long n = (long)floor((t_end - t0) / h + 0.5);
-    if (n <= 0) return 0;
+    if (!isfinite(t_end))
+        return bl_ctx_error(s->ctx, BL_EINVAL, "run: t_end = %g s must be finite", t_end);
+    double nd = floor((t_end - t0) / h + 0.5);
+    if (nd <= 0) return 0;
+    /* absurd step counts are refused before anything runs: the count, and the history they
+     * would record against the memory budget (membudget.h) */
+    if (nd > (double)INT_MAX)
+        return bl_ctx_error(s->ctx, BL_EINVAL, "run: %.3g s in steps of dt = %.3g s are %.3g "
+                            "steps, more than %d in one run: shorten the run (t_end / distance) "
+                            "or run it in pieces", t_end - t0, h, nd, INT_MAX);
+    double rows = s->hist->nrow + nd / s->nevery + 2;
+    double bytes = rows * (s->hist->ncol + 1) * sizeof(double);
+    const char *src = NULL;
+    double budget = bl_mem_budget(&src);
+    if (bytes > budget) {
+        char need[32], have[32];
+        bl_mem_format(bytes, need, sizeof need);
+        bl_mem_format(budget, have, sizeof have);
+        return bl_ctx_error(s->ctx, BL_ENOMEM, "run: the history of %.3g s would take %s (%.3g "
+                            "rows of %d columns), more than the memory budget %s (%s): sample "
+                            "less often (every = a larger interval), shorten the run, or raise "
+                            "the budget (ballast.options{memory = ...} or BALLAST_MEMORY)",
+                            t_end - t0, need, rows, s->hist->ncol, have, src ? src : "");
+    }
+    long n = (long)nd;
     char label[64];
     snprintf(label, sizeof label, "simulation %.3g s, %.3g m", t_end - t0,
              s->lead_speed * (t_end - t0));
