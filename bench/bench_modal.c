@@ -8,7 +8,7 @@
  *
  *   bench_modal [--cells NX NY NZ] [--modes N] [--block B] [--ncv M] [--tol T] [--[no-]purify]
  *               [--mm DIR] [--inp FILE]
- *               [--freq FILE]
+ *               [--freq FILE] [--floor]
  * Defaults: 80 x 26 x 28 cells (81*27*29 = 63 423 nodes, ~183 000 free DOF), 300 modes.
  */
 #include <stdio.h>
@@ -40,6 +40,44 @@ static double cpu_seconds(void)
     struct rusage r;
     getrusage(RUSAGE_SELF, &r);
     return r.ru_utime.tv_sec + r.ru_stime.tv_sec + 1e-6 * (r.ru_utime.tv_usec + r.ru_stime.tv_usec);
+}
+
+/* The floor the solver is measured against (issue 17): one supernodal LL^T factorization of
+ * K (analysis + numeric, the solver's settings) plus ceil(2.5 x modes / b) block solves of b
+ * random right-hand sides, timed here on the same matrix with the same threads.  Prints the
+ * figures and returns the floor [s]. */
+static double floor_time(cholmod_sparse *K, cholmod_common *cc, int nmodes, int b)
+{
+    double t0 = bl_time_now();
+    int sn = cc->supernodal, fll = cc->final_ll;
+    cc->supernodal = CHOLMOD_SUPERNODAL;
+    cc->final_ll = 1;
+    cholmod_factor *L = cholmod_analyze(K, cc);
+    if (L) cholmod_factorize(K, L, cc);
+    cc->supernodal = sn;
+    cc->final_ll = fll;
+    double tf = bl_time_now() - t0;
+    if (!L || cc->status < CHOLMOD_OK) return NAN;
+    int n = (int)K->nrow, nb = (int)ceil(2.5 * nmodes / b);
+    cholmod_dense *B = cholmod_allocate_dense((size_t)n, (size_t)b, (size_t)n, CHOLMOD_REAL, cc);
+    cholmod_dense *X = NULL, *Y = NULL, *E = NULL;
+    double *bx = B->x;
+    unsigned long long r = 88172645463325252ULL;
+    for (size_t i = 0; i < (size_t)n * b; i++) {
+        r ^= r << 13, r ^= r >> 7, r ^= r << 17;
+        bx[i] = (double)(r >> 11) / 9007199254740992.0 - 0.5;
+    }
+    double t1 = bl_time_now();
+    for (int k = 0; k < nb; k++) cholmod_solve2(CHOLMOD_A, L, B, NULL, &X, NULL, &Y, &E, cc);
+    double ts = bl_time_now() - t1;
+    printf("  floor: factorization %.2f s + %d block solves of %d (2.5 x %d modes) %.2f s = "
+           "%.2f s\n", tf, nb, b, nmodes, ts, tf + ts);
+    cholmod_free_dense(&B, cc);
+    cholmod_free_dense(&X, cc);
+    cholmod_free_dense(&Y, cc);
+    cholmod_free_dense(&E, cc);
+    cholmod_free_factor(&L, cc);
+    return tf + ts;
 }
 
 /* Slab L x B x H [m] on a fixed base, C3D8, concrete E = 30 GPa, nu = 0.2, rho = 2400. */
@@ -91,7 +129,7 @@ static int write_inp(const bl_model *m, const char *path, int nmodes)
 
 int main(int argc, char **argv)
 {
-    int n[3] = {80, 26, 28}, nmodes = 300, block = 0, ncv = 0, purify = 1;
+    int n[3] = {80, 26, 28}, nmodes = 300, block = 0, ncv = 0, purify = 1, want_floor = 0;
     double tol = 0;
     const char *mm = NULL, *inp = NULL, *freq = NULL;
     for (int i = 1; i < argc; i++) {
@@ -106,6 +144,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--mm") && i + 1 < argc) mm = argv[++i];
         else if (!strcmp(argv[i], "--inp") && i + 1 < argc) inp = argv[++i];
         else if (!strcmp(argv[i], "--freq") && i + 1 < argc) freq = argv[++i];
+        else if (!strcmp(argv[i], "--floor")) want_floor = 1;
         else {
             fprintf(stderr, "bench_modal: unknown or incomplete argument '%s'\n", argv[i]);
             return 2;
@@ -169,6 +208,12 @@ int main(int argc, char **argv)
            md->sturm_shift > 0 ? sqrt(md->sturm_shift) / (2 * M_PI) : 0.0);
     printf("  peak RSS %.1f MB\n", peak_rss_kb() / 1024.0);
     printf("BENCH ballast %.3f %.1f %.3e %.3f\n", s.t_total, peak_rss_kb() / 1024.0, rmax, cpu);
+    if (want_floor) {
+        int nv = nmodes + 9, b = block > 0 ? block : nv >= 128 ? 16 : nv >= 32 ? 8 : 4; /* lz_sizes */
+        double fl = floor_time(a->K, &a->cc, nmodes, b);
+        printf("BENCH floor %.3f %.2f\n", fl, s.t_total / fl);
+        printf("  ballast total / floor = %.2f (target <= 2)\n", s.t_total / fl);
+    }
     if (freq && write_freq(md, freq) != 0) fprintf(stderr, "bench_modal: writing %s failed\n", freq);
     bl_modes_free(&md);
     bl_assembly_free(&a);

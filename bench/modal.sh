@@ -1,26 +1,31 @@
 #!/usr/bin/env bash
 # bench/modal.sh -- modal benchmark: ballast (bench_modal) vs SciPy eigsh (ARPACK + SuperLU
 # shift-invert) on the same K, M (Matrix Market) and CalculiX ccx *FREQUENCY (ARPACK +
-# SPOOLES) on the same mesh (.inp), in one run, one thread each.  Prints a table: wall time,
-# peak memory, largest relative frequency difference to ballast.
+# SPOOLES) on the same mesh (.inp), in one run, with the same thread count for every tool
+# (OMP_NUM_THREADS, OPENBLAS_NUM_THREADS, and CCX_NPROC_EQUATION_SOLVER for ccx).  Prints a
+# table: wall time, CPU time, peak memory, largest relative frequency difference to ballast,
+# and ballast against its floor (one factorization + 2.5 x modes block solves, measured by
+# bench_modal on the same matrix: --floor).
 #
-#   bench/modal.sh [--build DIR] [--cells NX NY NZ] [--modes N] [--no-ccx] [--no-scipy]
-#   default: 80 x 26 x 28 hex8 cells (~63 000 nodes, ~183 000 DOF), 300 modes
+#   bench/modal.sh [--build DIR] [--cells NX NY NZ] [--modes N] [--threads T] [--no-ccx]
+#                  [--no-scipy]
+#   default: 80 x 26 x 28 hex8 cells (~63 000 nodes, ~183 000 DOF), 300 modes, T = nproc
 # Env: PEER_TIMEOUT (s, default 3600) bounds each peer.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="$here/build"; cells=(80 26 28); modes=300; ccx=1; scipy=1
+build="$here/build"; cells=(80 26 28); modes=300; ccx=1; scipy=1; threads=$(nproc)
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
     --cells) cells=("$2" "$3" "$4"); shift 4 ;;
     --modes) modes="$2"; shift 2 ;;
+    --threads) threads="$2"; shift 2 ;;
     --no-ccx) ccx=0; shift ;;
     --no-scipy) scipy=0; shift ;;
     *) echo "modal.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+export OMP_NUM_THREADS=$threads OPENBLAS_NUM_THREADS=$threads CCX_NPROC_EQUATION_SOLVER=$threads
 tmo="${PEER_TIMEOUT:-3600}"
 out="$(mktemp -d /tmp/ballast-modal-bench.XXXXXX)"
 peer="$here/bench/modal_peer.py"
@@ -28,8 +33,8 @@ rss() { awk '/Maximum resident set size/ {printf "%.1f", $6/1024}' "$1"; }
 cpu() { awk '/User time|System time/ {s += $NF} END {printf "%.2f", s}' "$1"; }
 wall() { awk '/Elapsed \(wall clock\)/ {n=split($8,a,":"); s=0; for(i=1;i<=n;i++) s=s*60+a[i]; printf "%.2f", s}' "$1"; }
 
-echo "== ballast (${cells[*]} cells, $modes modes) in $out"
-/usr/bin/time -v "$build/bench/bench_modal" --cells "${cells[@]}" --modes "$modes" \
+echo "== ballast (${cells[*]} cells, $modes modes, $threads threads) in $out"
+/usr/bin/time -v "$build/bench/bench_modal" --cells "${cells[@]}" --modes "$modes" --floor \
   --mm "$out" --inp "$out/slab.inp" --freq "$out/ballast.freq" 2> "$out/ballast.time" \
   | tee "$out/ballast.log"
 rows=("ballast (solve)|$(awk '/^BENCH ballast/ {print $3}' "$out/ballast.log")|$(awk '/^BENCH ballast/ {print $6}' "$out/ballast.log")|$(rss "$out/ballast.time")|0")
@@ -57,5 +62,9 @@ b=$(awk '/^BENCH ballast/ {print $6}' "$out/ballast.log")
 for r in "${rows[@]:1}"; do IFS='|' read -r a w t c d <<< "$r"
   case "$t" in *[!0-9.]*|"") ;; *) awk -v a="$a" -v t="$t" -v b="$b" 'BEGIN {printf "CPU-time speed-up of ballast over %s: %.1fx\n", a, t/b}' ;; esac
 done
-echo "(CPU time is the fair figure on a shared machine; each tool runs single-threaded.)"
-awk '/factorization|block solves|orthogonalization|Rayleigh|Sturm check|residuals \+|total/' "$out/ballast.log"
+b=$(awk '/^BENCH ballast/ {print $3}' "$out/ballast.log")
+for r in "${rows[@]:1}"; do IFS='|' read -r a w t c d <<< "$r"
+  case "$w" in *[!0-9.]*|"") ;; *) awk -v a="$a" -v w="$w" -v b="$b" 'BEGIN {printf "wall-time speed-up of ballast over %s: %.1fx\n", a, w/b}' ;; esac
+done
+echo "(every tool ran with $threads thread(s); CPU time is the fairer figure on a shared machine)"
+awk '/factorization|block solves|orthogonalization|Rayleigh|sparse products|Sturm check|residuals \+|total|floor/' "$out/ballast.log"

@@ -26,10 +26,10 @@ function(bl_layer name)
 endfunction()
 
 bl_layer(fe      blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
-# OpenMP (GCC's libgomp, part of the compiler): the threaded sparse block product
-# (core/fe/spmm.c) of the modal solver; cholmod_sdmult is single-threaded.
-find_package(OpenMP REQUIRED COMPONENTS C)
-target_link_libraries(blfe PUBLIC OpenMP::OpenMP_C)
+# POSIX threads: the threaded sparse block product (core/fe/spmm.c) of the modal solver;
+# cholmod_sdmult is single-threaded.
+find_package(Threads REQUIRED)
+target_link_libraries(blfe PUBLIC Threads::Threads)
 bl_layer(io      blfe blbase)
 bl_layer(modal   blfe blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(contact blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS)

@@ -3,20 +3,19 @@
  */
 #include "spmm.h"
 
+#include <cblas.h>
+#include <pthread.h>
 #include <string.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+
+#define SPMM_MAXT 64
 
 size_t bl_spmm_work_size(int n, int k) { return 2 * (size_t)n * (size_t)k; }
 
+/* The BLAS's thread count (OPENBLAS_NUM_THREADS, else every core): one knob for both. */
 int bl_spmm_threads(void)
 {
-#ifdef _OPENMP
-    return omp_get_max_threads();
-#else
-    return 1;
-#endif
+    int t = openblas_get_num_threads();
+    return t < 1 ? 1 : t > SPMM_MAXT ? SPMM_MAXT : t;
 }
 
 /* One thread's panel: columns [c0, c0 + kc) of X -> Y via row-major xt, yt (n x kc). */
@@ -57,19 +56,42 @@ static void spmm_panel(const cholmod_sparse *A, const double *X, double *Y, int 
     }
 }
 
+typedef struct spmm_job {
+    const cholmod_sparse *A;
+    const double *X;
+    double *Y, *work;
+    int k, c0, c1;
+} spmm_job;
+
+static void *spmm_run(void *arg)
+{
+    spmm_job *j = arg;
+    size_t n = j->A->nrow;
+    spmm_panel(j->A, j->X, j->Y, j->c0, j->c1 - j->c0, j->work + (size_t)j->c0 * n,
+               j->work + n * (size_t)j->k + (size_t)j->c0 * n);
+    return NULL;
+}
+
+/* Fork-join with plain POSIX threads, created per call (tens of microseconds against
+ * milliseconds of work): no idle threads left spinning beside the BLAS's own, which an OpenMP
+ * runtime's active wait does and which halved the speed of the block solves in between. */
 void bl_spmm_sym(const cholmod_sparse *A, const double *X, double *Y, int k, double *work)
 {
-    size_t n = A->nrow;
     int nt = bl_spmm_threads();
     if (nt > k) nt = k;
+    if ((double)A->nzmax * k < 5e4) nt = 1;   /* too small to pay for a thread */
     if (nt < 1) nt = 1;
-#ifdef _OPENMP
-#pragma omp parallel for num_threads(nt) schedule(static, 1) if (nt > 1)
-#endif
+    spmm_job job[SPMM_MAXT];
+    pthread_t th[SPMM_MAXT];
+    int started[SPMM_MAXT] = {0};
     for (int t = 0; t < nt; t++) {
-        int c0 = (int)((long)k * t / nt), c1 = (int)((long)k * (t + 1) / nt);
-        /* panel t's buffers start at column c0 of the 2 n k workspace halves */
-        spmm_panel(A, X, Y, c0, c1 - c0, work + (size_t)c0 * n, work + n * (size_t)k +
-                   (size_t)c0 * n);
+        job[t] = (spmm_job){A, X, Y, work, k, (int)((long)k * t / nt),
+                            (int)((long)k * (t + 1) / nt)};
+        if (t > 0) started[t] = pthread_create(&th[t], NULL, spmm_run, &job[t]) == 0;
+    }
+    spmm_run(&job[0]);
+    for (int t = 1; t < nt; t++) {
+        if (started[t]) pthread_join(th[t], NULL);
+        else spmm_run(&job[t]);   /* no thread (resources): this one does the panel */
     }
 }

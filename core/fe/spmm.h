@@ -1,5 +1,5 @@
 /*
- * spmm.h -- sparse symmetric matrix times a dense block, multi-threaded (OpenMP).
+ * spmm.h -- sparse symmetric matrix times a dense block, multi-threaded (POSIX threads).
  *
  * Y = A X for A symmetric, stored as one triangle in CHOLMOD compressed-column form
  * (stype != 0: upper or lower), and X, Y dense n x k column-major.  The k columns are split
@@ -20,7 +20,8 @@ size_t bl_spmm_work_size(int n, int k);
 /* Y = A X (Y must not alias X).  work: bl_spmm_work_size(n, k) doubles.  A must be square
  * n x n, real, int indices, stype != 0 (the caller checks). */
 void bl_spmm_sym(const cholmod_sparse *A, const double *X, double *Y, int k, double *work);
-/* Threads the OpenMP kernels use (omp_get_max_threads, 1 without OpenMP). */
+/* Threads the kernel uses: the BLAS's (openblas_get_num_threads: OPENBLAS_NUM_THREADS, else
+ * every core), so one setting governs all the solver's threads. */
 int bl_spmm_threads(void);
 
 #endif

@@ -14,9 +14,6 @@
 #include "bl_test.h"
 #include "modal.h"
 #include "test_modal_mats.h"
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 static cholmod_common cc;
 static bl_ctx *ctx;
@@ -264,21 +261,18 @@ static void test_range_inertia(void)
     trip_free(&tm);
 }
 
-/* One thread or two (OpenBLAS in the factorization, solves and Gram-Schmidt; OpenMP in the
- * sparse products): the same modes -- eigenvalues to rounding, eigenvectors equal up to
+/* One thread or two (OpenBLAS in the factorization, solves and Gram-Schmidt, and as many
+ * POSIX threads in the sparse products): the same modes -- eigenvalues to rounding, eigenvectors equal up to
  * sign, the same Sturm count. */
 static void test_threads(void)
 {
     trip tk, tm;
-    rod1d(3000, 0, 0, &tk, &tm);   /* distinct eigenvalues: every vector is defined */
+    rod1d(20000, 0, 0, &tk, &tm);   /* distinct eigenvalues; big enough for threads */
     cholmod_sparse *K = trip_to_sparse(&tk, &cc), *M = trip_to_sparse(&tm, &cc);
     bl_modes *m[2] = {NULL, NULL};
     bl_modal_stats s[2];
     for (int t = 0; t < 2; t++) {
         openblas_set_num_threads(t + 1);
-#ifdef _OPENMP
-        omp_set_num_threads(t + 1);
-#endif
         bl_modal_opts o;
         bl_modal_opts_default(&o);
         o.count = 30;
@@ -307,9 +301,6 @@ static void test_threads(void)
                checked);
     }
     openblas_set_num_threads(1);
-#ifdef _OPENMP
-    omp_set_num_threads(1);
-#endif
     bl_modes_free(&m[0]);
     bl_modes_free(&m[1]);
     cholmod_free_sparse(&K, &cc);
