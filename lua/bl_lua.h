@@ -31,6 +31,50 @@ int bl_lua_errorf(lua_State *L, const char *fmt, ...)
 #endif
     ;
 
+/* Objects after __gc (an explicit getmetatable(o).__gc(o), or a dependency freed first):
+ * raise "calling 'f' on bad self (attempt to use a freed ballast.X)" (a method),
+ * "bad argument #k to 'f' (attempt to use a freed ballast.X)" (an argument), or for a value
+ * that is not an argument (idx < 0: a field) "attempt to use a freed ballast.X"; like a
+ * closed Lua file.  Never returns. */
+int bl_lua_freed(lua_State *L, int idx, const char *tname);
+/* For a C __index of class tname: if the key at 2 names a method (mt.__methods), push it and
+ * return 1 (also for a freed object, so that o:method() raises the method's own "freed"
+ * error instead of "bad argument #1 to 'index'"), else return 0. */
+int bl_lua_index_method(lua_State *L, const char *tname);
+/* The userdata of class tname at stack index idx, which holds field `field` of fn's parameter
+ * table (so a negative idx is fine): raises "fn: field 'model' must be a ballast.Model, got
+ * boolean" instead of luaL_checkudata's "bad argument #-1". */
+void *bl_lua_checkudata_field(lua_State *L, int idx, const char *fn, const char *field,
+                              const char *tname);
+/* A count or index: an integer-valued number in [lo, hi] (2^32 + 1 or 1e12 are not silently
+ * truncated), else "fn: <what> must be an integer in lo..hi, got 4294967297".  `what` names
+ * the value ("field 'count'", "the step count"). */
+lua_Integer bl_lua_checkcount(lua_State *L, int idx, const char *fn, const char *what,
+                              lua_Integer lo, lua_Integer hi);
+/* luaL_checkinteger for a value kept in an int: |v| < INT_MAX (so v - 1 cannot overflow),
+ * else "bad argument #arg to 'f' (integer out of range, got 4294967297)" -- never the silent
+ * (int) truncation of 2^32 + 1 to 1. */
+int bl_lua_checkint(lua_State *L, int arg);
+/* Field `field` of the table at idx read with bl_lua_checkcount; def when absent. */
+lua_Integer bl_lua_optcount_field(lua_State *L, int idx, const char *fn, const char *field,
+                                  lua_Integer def, lua_Integer lo, lua_Integer hi);
+/* Time stepping: the count span / h (steps of a run of `span` seconds at step h, or history
+ * rows at sampling h) must be finite and at most BL_LUA_MAX_STEPS, else raise
+ * "fn: field 't_end': 1e+300 s / 0.001 s = 1e+303 steps (at most 2147483647)" -- an absurd
+ * duration or `every = 1e-320` is refused with the count it implies instead of hanging.
+ * h <= 0 (not known yet) checks only that span is finite. */
+#define BL_LUA_MAX_STEPS 2147483647.0
+void bl_lua_check_steps(lua_State *L, const char *fn, const char *what, double span, double h,
+                        const char *unit);
+/* A finite number field (NaN and infinities refused naming the field); def when absent. */
+double bl_lua_optfinite_field(lua_State *L, int idx, const char *fn, const char *field,
+                              double def);
+
+/* lua_call of a ballast function on behalf of fn (h:plot calls ballast.plot): an error that
+ * does not name fn is raised again as "<where>fn: <message>", so the user sees the function
+ * they called and their own line. */
+void bl_lua_call_as(lua_State *L, int nargs, int nresults, const char *fn);
+
 /* Check that the table at idx has only keys from `keys` (NULL-terminated).  Raises
  * "fn: unknown parameter 'k' (did you mean 'x'?); accepted: a, b, c" otherwise.  Non-string
  * keys are errors too.  idx must be a table (raises "fn: expected a parameter table"). */
@@ -41,6 +85,8 @@ void bl_lua_checkopts(lua_State *L, int idx, const char *fn, const char *const k
 double bl_lua_optnumber_field(lua_State *L, int idx, const char *fn, const char *field,
                               double def);
 double bl_lua_checknumber_field(lua_State *L, int idx, const char *fn, const char *field);
+/* An integer field kept in an int: |v| < INT_MAX - 1 (2^32 + 1 is refused naming the field, not
+ * truncated to 1); NaN is refused by the number getters too. */
 lua_Integer bl_lua_optinteger_field(lua_State *L, int idx, const char *fn, const char *field,
                                     lua_Integer def);
 int bl_lua_optboolean_field(lua_State *L, int idx, const char *fn, const char *field, int def);

@@ -19,8 +19,13 @@
 /* A required or optional positive number field. */
 static double num(lua_State *L, const char *fn, const char *field, double def, int required)
 {
-    if (required) return bl_lua_checknumber_field(L, 1, fn, field);
-    return bl_lua_optnumber_field(L, 1, fn, field, def);
+    /* contact parameters are finite (NaN/inf made e.g. a Rail at Y0 = inf; issue 18), but for
+     * those whose default is infinite (a flat surface's radius R2y) */
+    double v = required ? bl_lua_checknumber_field(L, 1, fn, field)
+                        : bl_lua_optnumber_field(L, 1, fn, field, def);
+    if (!isfinite(v) && !(!required && (isinf(def) || isnan(def)) && (v == def || isnan(v))))
+        bl_lua_errorf(L, "%s: field '%s' must be a finite number, got %g", fn, field, v);
+    return v;
 }
 
 static int has(lua_State *L, const char *field)
@@ -152,7 +157,7 @@ typedef struct lprofile {
 static bl_profile *check_profile(lua_State *L, int idx)
 {
     lprofile *u = luaL_checkudata(L, idx, PROFILE_T);
-    if (!u->p) luaL_error(L, "ballast.Profile: object already freed");
+    if (!u->p) bl_lua_freed(L, idx, PROFILE_T);
     return u->p;
 }
 
@@ -270,10 +275,9 @@ static int profile_plot(lua_State *L)
     const char *fn = "Profile:plot";
     bl_profile *p = check_profile(L, 1);
     bl_lua_checkopts(L, 2, fn, keys);
-    lua_getfield(L, 2, "out");
-    const char *out = luaL_checkstring(L, -1);
-    lua_getfield(L, 2, "title");
-    const char *title = luaL_optstring(L, -1, p->name);
+    const char *out = bl_lua_optstring_field(L, 2, fn, "out", NULL);
+    if (!out || !*out) return luaL_error(L, "%s: field 'out' (the PNG file) is required", fn);
+    const char *title = bl_lua_optstring_field(L, 2, fn, "title", p->name);
     bl_ctx *ctx = bl_lua_ctx(L);
     double *xy = bl_malloc(ctx, 2 * (size_t)p->n * sizeof(double));
     if (!xy) return bl_lua_fail(L, fn);
@@ -293,6 +297,8 @@ static int profile_plot(lua_State *L)
 
 static int profile_index(lua_State *L)
 {
+    luaL_checkudata(L, 1, PROFILE_T);
+    if (bl_lua_index_method(L, PROFILE_T)) return 1;
     bl_profile *p = check_profile(L, 1);
     const char *k = luaL_checkstring(L, 2);
     double y0, y1;
@@ -329,7 +335,7 @@ static int l_profile(lua_State *L)
             bl_lua_checkopts(L, 2, fn, keys);
             o.unit = bl_lua_optnumber_field(L, 2, fn, "unit", 0);
             o.mirror_y = bl_lua_optboolean_field(L, 2, fn, "mirror_y", 0);
-            o.smooth = bl_lua_optnumber_field(L, 2, fn, "smooth", -1);
+            o.smooth = bl_lua_optfinite_field(L, 2, fn, "smooth", -1);
             if (lua_getfield(L, 2, "kind") != LUA_TNIL)
                 o.kind = bl_lua_optenum_field(L, 2, fn, "kind", kinds, 0);
             lua_pop(L, 1);
@@ -342,7 +348,7 @@ static int l_profile(lua_State *L)
     bl_lua_checkopts(L, 1, fn, keys);
     int kind = has(L, "kind") ? bl_lua_optenum_field(L, 1, fn, "kind", kinds, 0)
                               : BL_PROFILE_UNKNOWN;
-    double smooth = bl_lua_optnumber_field(L, 1, fn, "smooth", 0);
+    double smooth = bl_lua_optfinite_field(L, 1, fn, "smooth", 0);
     const char *name = bl_lua_optstring_field(L, 1, fn, "name", "points");
     if (lua_getfield(L, 1, "points") != LUA_TTABLE)
         return luaL_error(L, "%s: give a file path or points = {{y, z}, ...} [m]", fn);
@@ -415,8 +421,10 @@ static void geom_params(lua_State *L, const char *fn, bl_geom_params *p)
 {
     bl_geom_params_default(p);
     lua_getfield(L, 1, "wheel");
+    bl_lua_checkudata_field(L, -1, fn, "wheel", PROFILE_T);
     p->wheel = check_profile(L, -1);
     lua_getfield(L, 1, "rail");
+    bl_lua_checkudata_field(L, -1, fn, "rail", PROFILE_T);
     p->rail = check_profile(L, -1);
     lua_pop(L, 2);
     p->gauge = num(L, fn, "gauge", p->gauge, 0);
@@ -481,6 +489,8 @@ static double *num_or_list(lua_State *L, const char *fn, const char *k, int ndef
         *n = t == LUA_TNUMBER ? 1 : ndef;
         v = lua_newuserdatauv(L, (size_t)*n * sizeof(double) + 1, 0);
         for (int i = 0; i < *n; i++) v[i] = t == LUA_TNUMBER ? lua_tonumber(L, -2) : d0 + dstep * i;
+        if (t == LUA_TNUMBER && !isfinite(v[0]))
+            bl_lua_errorf(L, "%s: field '%s' must be a finite number, got %g", fn, k, v[0]);
     } else {
         luaL_error(L, "%s: field '%s' must be a number or a list of numbers [m], got %s", fn, k,
                    luaL_typename(L, -1));
@@ -554,7 +564,7 @@ typedef struct lrail {
 static lrail *check_rail(lua_State *L, int idx)
 {
     lrail *u = luaL_checkudata(L, idx, RAIL_T);
-    if (!u->r) luaL_error(L, "ballast.Rail: object already freed");
+    if (!u->r) bl_lua_freed(L, idx, RAIL_T);
     return u;
 }
 
@@ -596,6 +606,7 @@ static int l_rail(lua_State *L)
     const char *fn = "ballast.contact.rail";
     bl_lua_checkopts(L, 1, fn, keys);
     lua_getfield(L, 1, "profile");
+    bl_lua_checkudata_field(L, -1, fn, "profile", PROFILE_T);
     bl_profile *p = check_profile(L, -1);
     int side = side_field(L, fn, -1);
     double Y0 = num(L, fn, "Y0", side * TRACK_HALF_GAUGE, 0), Z0 = num(L, fn, "Z0", 0, 0);
@@ -640,6 +651,8 @@ static int rail_set_state(lua_State *L)
 
 static int rail_index(lua_State *L)
 {
+    luaL_checkudata(L, 1, RAIL_T);
+    if (bl_lua_index_method(L, RAIL_T)) return 1;
     lrail *u = check_rail(L, 1);
     const char *k = luaL_checkstring(L, 2);
     if (!strcmp(k, "n")) lua_pushinteger(L, u->r->n);
@@ -691,8 +704,10 @@ static int l_wheel_rail(lua_State *L)
     const char *fn = "ballast.contact.wheel_rail";
     bl_lua_checkopts(L, 1, fn, keys);
     lua_getfield(L, 1, "rail");
+    bl_lua_checkudata_field(L, -1, fn, "rail", RAIL_T);
     lrail *u = check_rail(L, -1);
     lua_getfield(L, 1, "wheel");
+    bl_lua_checkudata_field(L, -1, fn, "wheel", PROFILE_T);
     bl_profile *wp = check_profile(L, -1);
     lua_pop(L, 2);
     bl_ctx *ctx = bl_lua_ctx(L);
@@ -722,7 +737,13 @@ static int l_wheel_rail(lua_State *L)
     double *Q = lua_newuserdatauv(L, (size_t)nd * sizeof(double), 0); /* Lua-owned scratch */
     memset(Q, 0, (size_t)nd * sizeof(double));
     bl_contact_result res;
-    if (bl_contact_eval(ctx, u->r, &w, &par, &u->st, &res, Q)) return bl_lua_fail(L, fn);
+    /* the warm start is kept only from a call that found contact: a failed or lost call
+     * (a hostile position, an error below) used to leave its search state -- and the
+     * "skip the cold search for 16 calls" counters -- on the rail, so the next good call
+     * reported "lost" (issue 18) */
+    bl_contact_state st = u->st;
+    memset(&u->st, 0, sizeof u->st);
+    if (bl_contact_eval(ctx, u->r, &w, &par, &st, &res, Q)) return bl_lua_fail(L, fn);
     for (int i = 0; i < res.ncontact; i++)
         if (res.c[i].N > fmax) {
             char msg[384];
@@ -733,6 +754,7 @@ static int l_wheel_rail(lua_State *L)
                      1e3 * res.c[i].delta, res.c[i].p_r[1]);
             return luaL_error(L, "%s", msg);
         }
+    if (res.status == 0) u->st = st;
     lua_createtable(L, 0, 6);
     lua_pushinteger(L, res.ncontact);
     lua_setfield(L, -2, "ncontact");

@@ -23,7 +23,12 @@
 
 #define SYS "ballast.System"
 
-lsys *bl_lua_mbs_checksys(lua_State *L) { return luaL_checkudata(L, 1, SYS); }
+lsys *bl_lua_mbs_checksys(lua_State *L)
+{
+    lsys *u = luaL_checkudata(L, 1, SYS);
+    if (!u->s) bl_lua_freed(L, 1, SYS);
+    return u;
+}
 
 static int sys_gc(lua_State *L)
 {
@@ -126,6 +131,10 @@ static void read_integrator(lua_State *L, int idx, const char *fn, bl_ode_opts *
 {
     o->method = bl_lua_optenum_field(L, idx, fn, "integrator", int_names, o->method);
     o->h = bl_lua_optnumber_field(L, idx, fn, "dt", o->h);
+    /* the core says "integrator: step h must be > 0": name the parameter the user gave */
+    if (lua_getfield(L, idx, "dt") != LUA_TNIL && !(o->h > 0 && isfinite(o->h)))
+        bl_lua_errorf(L, "%s: field 'dt' = %g must be a step > 0 s", fn, o->h);
+    lua_pop(L, 1);
     o->order = (int)bl_lua_optinteger_field(L, idx, fn, "order", o->order ? o->order : 4);
     o->rtol = bl_lua_optnumber_field(L, idx, fn, "rtol", o->rtol);
     o->atol = bl_lua_optnumber_field(L, idx, fn, "atol", o->atol);
@@ -184,7 +193,9 @@ static int m_integrator(lua_State *L)
 static int m_step(lua_State *L)
 {
     lsys *u = bl_lua_mbs_checksys(L);
-    int n = (int)luaL_optinteger(L, 2, 1);
+    int n = lua_isnoneornil(L, 2) ? 1
+                                  : (int)bl_lua_checkcount(L, 2, "System:step", "the step count", 0,
+                                                           (lua_Integer)BL_LUA_MAX_STEPS);
     for (int i = 0; i < n; i++)
         if (bl_mbs_step(u->s, INFINITY)) return fail(L, "System:step");
     lua_pushnumber(L, u->s->t);
@@ -283,8 +294,11 @@ static int m_run(lua_State *L)
     double dur = bl_lua_optnumber_field(L, 2, fn, "duration", NAN);
     if (isnan(o.t_end)) o.t_end = t0 + dur;
     if (!(o.t_end > t0)) bl_lua_errorf(L, "%s: give t_end > current time %g s or duration > 0", fn, t0);
+    const char *span = isnan(dur) ? "field 't_end'" : "field 'duration'";
+    bl_lua_check_steps(L, fn, span, o.t_end - t0, s->oopts.h, "steps");
     o.every = bl_lua_optnumber_field(L, 2, fn, "every", 0);
-    if (o.every < 0) luaL_error(L, "%s: 'every' must be >= 0 s", fn);
+    if (!(o.every >= 0) || !isfinite(o.every)) bl_lua_errorf(L, "%s: field 'every' = %g must be >= 0 s", fn, o.every);
+    if (o.every > 0) bl_lua_check_steps(L, fn, "field 'every'", o.t_end - t0, o.every, "history rows");
     o.progress = bl_lua_optboolean_field(L, 2, fn, "progress", 1);
     bl_marker *pr;
     o.nprobe = read_probes(L, u, fn, &pr);
@@ -409,7 +423,7 @@ static int m_violation(lua_State *L)
 static int m_lambda(lua_State *L)
 {
     lsys *u = bl_lua_mbs_checksys(L);
-    int j = (int)luaL_checkinteger(L, 2);
+    int j = bl_lua_checkint(L, 2);
     if (bl_mbs_init(u->s)) return fail(L, "System:lambda");
     double v[6];
     int n = bl_mbs_joint_lambda(u->s, j - 1, v);

@@ -138,6 +138,7 @@ static double *num_list(lua_State *L, int idx, const char *fn, const char *field
     lua_insert(L, -2);
     if (t == LUA_TNUMBER) {
         for (int i = 0; i < n; i++) a[i] = lua_tonumber(L, -1);
+        if (!isfinite(a[0])) bl_lua_errorf(L, "%s: field '%s' must be a finite number, got %g", fn, field, a[0]);
     } else if (t == LUA_TTABLE) {
         char what[96];
         snprintf(what, sizeof what, "field '%s'", field);
@@ -160,10 +161,12 @@ static int flexible_from_modes(lua_State *L, const char *fn, bl_ffr_data *d)
 {
     bl_ctx *ctx = bl_lua_ctx(L);
     lua_getfield(L, 2, "modes");
+    bl_lua_checkudata_field(L, -1, fn, "modes", "ballast.Modes");
     bl_modes *modes = bl_lua_checkmodes(L, -1);
     lua_pop(L, 1);
     if (lua_getfield(L, 2, "model") != LUA_TUSERDATA)
         luaL_error(L, "%s: 'modes' needs 'model' (the Model the modes were computed for)", fn);
+    bl_lua_checkudata_field(L, -1, fn, "model", "ballast.Model");
     bl_model *model = bl_lua_checkmodel(L, -1);
     lua_pop(L, 1);
     if (lua_getfield(L, 2, "model_nodes") != LUA_TTABLE)
@@ -249,6 +252,10 @@ int bl_lua_mbs_flexible(lua_State *L)
             if (!d.nphi) luaL_error(L, "%s: 'nodes' need 'shapes' (3 rows per node, one column per mode)", fn);
         }
     }
+    for (int i = 0; d.zeta && i < n; i++)
+        if (!(d.zeta[i] >= 0))
+            bl_lua_errorf(L, "%s: field 'damping' = %g (mode %d) must be a damping ratio >= 0", fn,
+                          d.zeta[i], i + 1);
     if (lua_getfield(L, 2, "points") == LUA_TTABLE) d.npoints = (int)luaL_len(L, -1);
     lua_pop(L, 1);
     if (d.npoints) {
@@ -455,6 +462,7 @@ int bl_lua_mbs_modal_force(lua_State *L)
     if (lua_getfield(L, 2, "value") == LUA_TFUNCTION) ffn = force_cb, user = new_cb(L, u, -1);
     else if (lua_isnumber(L, -1)) v = lua_tonumber(L, -1);
     else luaL_error(L, "%s: field 'value' must be a number or a function(t)", fn);
+    if (!isfinite(v)) bl_lua_errorf(L, "%s: field 'value' must be finite, got %g", fn, v);
     lua_pop(L, 1);
     const char *name = bl_lua_optstring_field(L, 2, fn, "name", "modal force");
     int f = bl_mbs_add_modal_force(u->s, name, b, mode - 1, v, ffn, user);

@@ -33,7 +33,7 @@ static const char *const DIR_NAMES[] = {"x", "y", "z", "axial", NULL};
 bl_model *bl_lua_checkmodel(lua_State *L, int idx)
 {
     lmodel *u = luaL_checkudata(L, idx, MODEL_T);
-    if (!u->m) luaL_error(L, "ballast.Model: model has been freed");
+    if (!u->m) bl_lua_freed(L, idx, MODEL_T);
     return u->m;
 }
 
@@ -170,14 +170,14 @@ static int m_section(lua_State *L)
     t.ky = t.kz = 5.0 / 6.0;
     section_shape(L, fn, &t);
     snprintf(t.name, sizeof t.name, "%s", bl_lua_optstring_field(L, 2, fn, "name", ""));
-    t.A = bl_lua_optnumber_field(L, 2, fn, "A", t.A);
-    t.Iyy = bl_lua_optnumber_field(L, 2, fn, "Iyy", t.Iyy);
-    t.Izz = bl_lua_optnumber_field(L, 2, fn, "Izz", t.Izz);
-    t.J = bl_lua_optnumber_field(L, 2, fn, "J", t.J);
-    double k = bl_lua_optnumber_field(L, 2, fn, "k", -1);
+    t.A = bl_lua_optfinite_field(L, 2, fn, "A", t.A);
+    t.Iyy = bl_lua_optfinite_field(L, 2, fn, "Iyy", t.Iyy);
+    t.Izz = bl_lua_optfinite_field(L, 2, fn, "Izz", t.Izz);
+    t.J = bl_lua_optfinite_field(L, 2, fn, "J", t.J);
+    double k = bl_lua_optfinite_field(L, 2, fn, "k", -1);
     if (k >= 0) t.ky = t.kz = k;
-    t.ky = bl_lua_optnumber_field(L, 2, fn, "ky", t.ky);
-    t.kz = bl_lua_optnumber_field(L, 2, fn, "kz", t.kz);
+    t.ky = bl_lua_optfinite_field(L, 2, fn, "ky", t.ky);
+    t.kz = bl_lua_optfinite_field(L, 2, fn, "kz", t.kz);
     bl_lua_vec_field(L, 2, fn, "orient", 3, t.orient);
     int r = bl_model_add_section(m, &t);
     if (r < 0) return bl_lua_fail(L, fn);
@@ -392,7 +392,7 @@ static int m_merge(lua_State *L)
     double tol = m->merge_tol > 0 ? m->merge_tol : 1e-8;
     if (!lua_isnoneornil(L, 2)) {
         bl_lua_checkopts(L, 2, fn, keys);
-        tol = bl_lua_optnumber_field(L, 2, fn, "tol", tol);
+        tol = bl_lua_optfinite_field(L, 2, fn, "tol", tol);
     }
     int n;
     if (bl_mesh_merge_nodes(m, tol, &n)) return bl_lua_fail(L, fn);
@@ -634,6 +634,8 @@ static void push_names(lua_State *L, int n, const char *base, size_t stride)
 
 static int m_index(lua_State *L)
 {
+    luaL_checkudata(L, 1, MODEL_T);
+    if (bl_lua_index_method(L, MODEL_T)) return 1;
     bl_model *m = bl_lua_checkmodel(L, 1);
     const char *k = luaL_checkstring(L, 2);
     if (!strcmp(k, "nnodes")) lua_pushinteger(L, m->nnodes);
@@ -643,7 +645,8 @@ static int m_index(lua_State *L)
         if (nd < 0) bl_lua_fail(L, "Model.ndof");
         lua_pushinteger(L, nd);
     }
-    else if (!strcmp(k, "mass")) lua_pushnumber(L, bl_model_part_mass(m, -1));
+    /* total_mass, not mass: a "mass" property hid the method Model:mass (issue 18) */
+    else if (!strcmp(k, "total_mass")) lua_pushnumber(L, bl_model_part_mass(m, -1));
     else if (!strcmp(k, "merge_tol")) lua_pushnumber(L, m->merge_tol);
     else if (!strcmp(k, "parts")) push_names(L, m->npart, m->part ? m->part[0].name : NULL, sizeof(bl_part));
     else if (!strcmp(k, "materials")) push_names(L, m->nmat, m->mat ? m->mat[0].name : NULL, sizeof(bl_material));

@@ -29,7 +29,7 @@ static int res_gc(lua_State *L)
 static bl_static_result *checkres(lua_State *L, int idx)
 {
     lres *u = luaL_checkudata(L, idx, RES_T);
-    if (!u->r) luaL_error(L, "ballast.StaticResult: empty result");
+    if (!u->r) bl_lua_freed(L, idx, RES_T);
     return u->r;
 }
 
@@ -128,6 +128,8 @@ static int res_total(lua_State *L)
 
 static int res_index(lua_State *L)
 {
+    luaL_checkudata(L, 1, RES_T);
+    if (bl_lua_index_method(L, RES_T)) return 1;
     bl_static_result *r = checkres(L, 1);
     const char *k = luaL_checkstring(L, 2);
     if (!strcmp(k, "neq")) lua_pushinteger(L, r->neq);

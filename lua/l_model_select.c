@@ -25,8 +25,17 @@ static int sel_gc(lua_State *L)
 {
     lsel *s = luaL_checkudata(L, 1, SEL_T);
     free(s->items);
-    s->items = NULL;
+    s->items = NULL; /* freed: push_sel always allocates, so NULL marks a collected one */
+    s->n = 0;
     return 0;
+}
+
+/* the selection at idx, not freed */
+static lsel *check_sel(lua_State *L, int idx)
+{
+    lsel *s = luaL_checkudata(L, idx, SEL_T);
+    if (!s->items) bl_lua_freed(L, idx, SEL_T);
+    return s;
 }
 
 /* Push a selection copying items[n]; the model userdata at model_idx is its uservalue. */
@@ -78,6 +87,7 @@ static const int *toitems(lua_State *L, int idx, bl_model *m, int want_el, const
     int lim = want_el ? m->nel : m->nnodes;
     const char *kind = want_el ? "element" : "node";
     lsel *s = luaL_testudata(L, idx, SEL_T);
+    if (s && !s->items) bl_lua_freed(L, idx, SEL_T);
     if (s) {
         if (s->is_el != want_el)
             luaL_error(L, "%s: %s is a selection of %ss, expected %ss", fn, what,
@@ -138,7 +148,7 @@ const int *bl_lua_model_items_field(lua_State *L, int idx, bl_model *m, int want
 
 static int sel_len(lua_State *L)
 {
-    lua_pushinteger(L, ((lsel *)luaL_checkudata(L, 1, SEL_T))->n);
+    lua_pushinteger(L, check_sel(L, 1)->n);
     return 1;
 }
 
@@ -146,7 +156,7 @@ static int sel_index_get(lua_State *L);
 
 static int sel_combine(lua_State *L, int op, const char *opname)
 {
-    lsel *a = luaL_checkudata(L, 1, SEL_T), *b = luaL_checkudata(L, 2, SEL_T);
+    lsel *a = check_sel(L, 1), *b = check_sel(L, 2);
     lua_getiuservalue(L, 1, 1);
     lua_getiuservalue(L, 2, 1);
     if (!lua_rawequal(L, -1, -2))
@@ -168,7 +178,7 @@ static int sel_sub(lua_State *L) { return sel_combine(L, BL_SEL_DIFFERENCE, "-")
 
 static int sel_tostring(lua_State *L)
 {
-    lsel *s = luaL_checkudata(L, 1, SEL_T);
+    lsel *s = check_sel(L, 1);
     luaL_Buffer b;
     luaL_buffinit(L, &b);
     lua_pushfstring(L, "Selection: %d %s%s", s->n, s->is_el ? "element" : "node",
@@ -186,7 +196,7 @@ static int sel_tostring(lua_State *L)
 /* sel:list() -> table of 1-based indices. */
 static int sel_list(lua_State *L)
 {
-    lsel *s = luaL_checkudata(L, 1, SEL_T);
+    lsel *s = check_sel(L, 1);
     lua_createtable(L, s->n, 0);
     for (int i = 0; i < s->n; i++) {
         lua_pushinteger(L, s->items[i] + 1);
@@ -199,7 +209,7 @@ static int sel_list(lua_State *L)
  * a node selection is returned as is. */
 static int sel_nodes(lua_State *L)
 {
-    lsel *s = luaL_checkudata(L, 1, SEL_T);
+    lsel *s = check_sel(L, 1);
     if (!s->is_el) {
         lua_settop(L, 1);
         return 1;
@@ -214,7 +224,11 @@ static int sel_nodes(lua_State *L)
 
 static int sel_index_get(lua_State *L)
 {
-    lsel *s = luaL_checkudata(L, 1, SEL_T);
+    luaL_checkudata(L, 1, SEL_T);
+    const char *key = lua_type(L, 2) == LUA_TSTRING ? lua_tostring(L, 2) : "";
+    if (strcmp(key, "list") == 0) return lua_pushcfunction(L, sel_list), 1;
+    if (strcmp(key, "nodes") == 0) return lua_pushcfunction(L, sel_nodes), 1;
+    lsel *s = check_sel(L, 1);
     if (lua_isinteger(L, 2)) {
         lua_Integer i = lua_tointeger(L, 2);
         if (i >= 1 && i <= s->n) lua_pushinteger(L, s->items[i - 1] + 1);
@@ -315,7 +329,7 @@ static void select_geometry(lua_State *L, bl_model *m, int is_el, double tol, in
         if (!bl_lua_vec_field(L, -1, "Model:select plane", "point", 3, p) ||
             !bl_lua_vec_field(L, -1, "Model:select plane", "normal", 3, nr))
             luaL_error(L, "%s: field 'plane' needs point = {x,y,z} and normal = {nx,ny,nz}", fn);
-        double pt = bl_lua_optnumber_field(L, -1, "Model:select plane", "tol", tol);
+        double pt = bl_lua_optfinite_field(L, -1, "Model:select plane", "tol", tol);
         if (is_el) luaL_error(L, "%s: 'plane' selects nodes (use elements = false)", fn);
         if (bl_select_plane(m, p, nr, pt, &b, &nb)) bl_lua_fail(L, fn);
         intersect_core(m, cur, n, b, nb);
@@ -331,7 +345,7 @@ int bl_lua_model_select(lua_State *L)
     bl_model *m = bl_lua_checkmodel(L, 1);
     bl_lua_checkopts(L, 2, fn, keys);
     int is_el = bl_lua_optboolean_field(L, 2, fn, "elements", 0);
-    double tol = bl_lua_optnumber_field(L, 2, fn, "tol", 1e-6);
+    double tol = bl_lua_optfinite_field(L, 2, fn, "tol", 1e-6);
     int lim = is_el ? m->nel : m->nnodes;
     int *cur = lua_newuserdatauv(L, (size_t)(lim > 0 ? lim : 1) * sizeof(int), 0);
     int n = lim;
@@ -396,7 +410,7 @@ int bl_lua_model_set(lua_State *L)
 {
     bl_model *m = bl_lua_checkmodel(L, 1);
     const char *name = luaL_checkstring(L, 2);
-    lsel *s = luaL_checkudata(L, 3, SEL_T);
+    lsel *s = check_sel(L, 3);
     if (bl_model_set_put(m, name, s->is_el, s->items, s->n) < 0)
         return bl_lua_fail(L, "Model:set");
     return 0;

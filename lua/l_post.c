@@ -152,7 +152,7 @@ static void plot_bands(lua_State *L, int res, const char *out, const char *title
     }
     lua_pushstring(L, label ? "upper right" : "none");   /* one series: a legend only when labelled */
     lua_setfield(L, -2, "legend");
-    lua_call(L, 1, 0);
+    bl_lua_call_as(L, 1, 0, "ballast.third_octave");
     lua_pop(L, 1);
 }
 

@@ -38,7 +38,9 @@
 
 int bl_lr_box_gc(lua_State *L)
 {
-    bl_lr_box *b = lua_touserdata(L, 1);
+    /* a RenderBox or an Image (the two classes share the box); anything else raises */
+    bl_lr_box *b = luaL_testudata(L, 1, "ballast.RenderBox");
+    if (!b) b = luaL_checkudata(L, 1, "ballast.Image");
     if (b->p && b->fn) b->fn(&b->p);
     b->p = NULL;
     return 0;
@@ -656,6 +658,7 @@ void bl_lr_prepare(lua_State *L, int opt, const char *fn, const bl_model *m,
 bl_scene *bl_lr_model_scene(lua_State *L, int opt, const char *fn, bl_model **mp)
 {
     if (lua_getfield(L, opt, "model") == LUA_TNIL) luaL_error(L, "%s: model = is required", fn);
+    bl_lua_checkudata_field(L, -1, fn, "model", "ballast.Model");
     *mp = bl_lua_checkmodel(L, -1);
     lua_pop(L, 1);
     bl_lr_box *b = bl_lr_push_box(L, free_scene);

@@ -159,6 +159,7 @@ static int l_plot(lua_State *L)
                                        NULL};
     bl_lua_checkopts(L, 1, fn, keys);
     const char *out = bl_lua_optstring_field(L, 1, fn, "out", NULL);
+    if (out && !*out) return luaL_error(L, "%s: field 'out' is an empty file name", fn);
     const char *csv = bl_lua_optstring_field(L, 1, fn, "csv", NULL);
     if (!out && !csv) luaL_error(L, "%s: out = \"plot.png\" (and/or csv = \"data.csv\") is required", fn);
     if (lua_getfield(L, 1, "series") != LUA_TTABLE)
@@ -203,8 +204,9 @@ static int img_pixel(lua_State *L)
 {
     bl_lr_box *b = luaL_checkudata(L, 1, "ballast.Image");
     bl_image *img = b->p;
+    if (!img) return bl_lua_freed(L, 1, "ballast.Image");
     lua_Integer x = luaL_checkinteger(L, 2), y = luaL_checkinteger(L, 3);
-    if (!img || x < 1 || y < 1 || x > img->w || y > img->h)
+    if ( x < 1 || y < 1 || x > img->w || y > img->h)
         return luaL_error(L, "Image:pixel: (%d, %d) is outside 1..%d x 1..%d", (int)x, (int)y,
                           img ? img->w : 0, img ? img->h : 0);
     unsigned c = bl_image_get(img, (int)x - 1, (int)y - 1);

@@ -41,7 +41,7 @@ static void push_frame_table(lua_State *L, int opt, lua_Integer i, const char *f
         lua_remove(L, -2);
     }
     if (!lua_istable(L, -1))
-        luaL_error(L, "%s: frame %d must be a table of frame options, got %s", fn, (int)i,
+        luaL_error(L, "%s: field 'frames'[%d] must be a table of frame options, got %s", fn, (int)i,
                    luaL_typename(L, -1));
     char what[64];
     snprintf(what, sizeof what, "%s frame %d", fn, (int)i);

@@ -25,7 +25,7 @@ static const char *const FN = "ballast.simulation";
 static lsim *checksim(lua_State *L, int idx)
 {
     lsim *u = luaL_checkudata(L, idx, SIM_T);
-    if (!u->s && !u->d) luaL_error(L, "ballast.Simulation: empty object");
+    if (!u->s && !u->d) bl_lua_freed(L, idx, SIM_T);
     return u;
 }
 
@@ -321,6 +321,16 @@ static void run_opts(lua_State *L, lsim *u, double lead_speed, bl_sim_opts *o)
     o->dt = bl_lua_optnumber_field(L, 1, FN, "dt", 0);
     /* default sampling 0.1 ms (every step when dt is larger): a 1e-5 s run keeps a tenth */
     o->every = bl_lua_optnumber_field(L, 1, FN, "every", 1e-4);
+    if (!(o->dt >= 0) || !isfinite(o->dt)) bl_lua_errorf(L, "%s: field 'dt' = %g must be >= 0 s", FN, o->dt);
+    if (!(o->every >= 0) || !isfinite(o->every))
+        bl_lua_errorf(L, "%s: field 'every' = %g must be >= 0 s", FN, o->every);
+    if (t_end >= 0) {
+        bl_lua_check_steps(L, FN, dist >= 0 ? "fields 'distance' (over the speed) and 'dt'"
+                                            : "fields 't_end' and 'dt'", t_end, o->dt, "steps");
+        /* sampling finer than the step records every step */
+        bl_lua_check_steps(L, FN, "field 'every'", t_end, o->every > o->dt ? o->every : o->dt,
+                           "history rows");
+    }
     o->quiet = !bl_lua_optboolean_field(L, 1, FN, "progress", 1);
 }
 
@@ -363,6 +373,7 @@ static int l_simulation(lua_State *L)
     lua_settop(L, 1);
     bl_ctx *ctx = bl_lua_ctx(L);
     if (lua_getfield(L, 1, "model") == LUA_TNIL) luaL_error(L, "%s: missing required field 'model'", FN);
+    bl_lua_checkudata_field(L, -1, FN, "model", "ballast.Model");
     bl_model *model = bl_lua_checkmodel(L, -1);
     bl_modes *modes = NULL;
     if (lua_getfield(L, 1, "modes") == LUA_TNIL) {
@@ -370,6 +381,7 @@ static int l_simulation(lua_State *L)
     } else if (direct) {
         luaL_error(L, "%s: method = \"direct\" integrates the full FE model: do not give 'modes'", FN);
     } else {
+        bl_lua_checkudata_field(L, -1, FN, "modes", "ballast.Modes");
         modes = bl_lua_checkmodes(L, -1);
     }
     if (!direct && lua_getfield(L, 1, "damping") != LUA_TNIL)
@@ -534,6 +546,9 @@ static int m_run(lua_State *L)
     double t_end = luaL_optnumber(L, 2, u->t_end);
     if (!(t_end >= 0)) luaL_error(L, "Simulation:run: no end time: give t_end or distance to "
                                   "ballast.simulation, or sim:run(t_end)");
+    double t0 = u->s ? bl_sim_time(u->s) : bl_direct_time(u->d);
+    bl_lua_check_steps(L, "Simulation:run", "the end time", t_end - t0,
+                       u->s ? bl_sim_step_size(u->s) : u->o.dt, "steps");
     int st = u->s ? bl_sim_run(u->s, t_end) : bl_direct_run(u->d, &u->o, t_end);
     if (st && st != BL_EINTR) {
         /* a derailment stops the run: the events printed first, then the error */
@@ -564,8 +579,9 @@ static lsim *checkmodal(lua_State *L, const char *fn)
 static int m_step(lua_State *L)
 {
     lsim *u = checkmodal(L, "Simulation:step");
-    lua_Integer n = luaL_optinteger(L, 2, 1);
-    if (n < 0) luaL_error(L, "Simulation:step: n must be >= 0");
+    lua_Integer n = lua_isnoneornil(L, 2) ? 1
+                    : bl_lua_checkcount(L, 2, "Simulation:step", "the step count", 0,
+                                        (lua_Integer)BL_LUA_MAX_STEPS);
     if (bl_sim_step(u->s, (int)n)) return bl_lua_fail(L, "Simulation:step");
     lua_pushnumber(L, bl_sim_time(u->s));
     return 1;

@@ -51,7 +51,7 @@ static int anim_frame(lua_State *L)
     const int *rows = lua_touserdata(L, lua_upvalueindex(2));
     const double *wx = lua_touserdata(L, lua_upvalueindex(3));
     const double *tt = lua_touserdata(L, lua_upvalueindex(4));
-    int i = (int)luaL_checkinteger(L, 1) - 1;
+    int i = bl_lua_checkint(L, 1) - 1;
     lua_getfield(L, lua_upvalueindex(5), "part");
     int part = (int)lua_tointeger(L, -1);
     lua_getfield(L, lua_upvalueindex(5), "gravity");
@@ -87,7 +87,7 @@ static int anim_frame(lua_State *L)
 int bl_lua_sim_hist_animate(lua_State *L)
 {
     lsim *u = lua_touserdata(L, lua_upvalueindex(1));
-    if (!u || (!u->s && !u->d)) return luaL_error(L, "%s: the simulation is gone", FN);
+    if (!u || (!u->s && !u->d)) return luaL_error(L, "%s: attempt to use a freed ballast.Simulation", FN);
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
     static const char *const keys[] = { "path", "out", "field", "camera", "span", "every", "from", "to",
@@ -101,6 +101,7 @@ int bl_lua_sim_hist_animate(lua_State *L)
     const char *out2 = bl_lua_optstring_field(L, 2, FN, "out", NULL);
     if (out && out2) return luaL_error(L, "%s: give 'path' or 'out', not both", FN);
     if (!out) out = out2;
+    if (out && !*out) return luaL_error(L, "%s: field '%s' is an empty file name", FN, out2 ? "out" : "path");
     if (!out) return luaL_error(L, "%s: missing required field 'path' (\"run.mp4\", \"run.gif\" or "
                                 "\"frames.png\")", FN);
     bl_field_basis *b = bl_lua_sim_basis(L, u, FN);
@@ -193,7 +194,7 @@ int bl_lua_sim_hist_animate(lua_State *L)
     lua_pushnumber(L, span), lua_setfield(L, -2, "span");
     lua_pushcclosure(L, anim_frame, 5);
     lua_setfield(L, t, "frames");
-    lua_call(L, 1, 1);
+    bl_lua_call_as(L, 1, 1, FN);
     /* the wheel positions of the frames, for the caller's checks */
     if (wx) {
         lua_createtable(L, n, 0);

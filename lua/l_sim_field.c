@@ -386,17 +386,17 @@ static int field_tostring(lua_State *L)
 
 /* ---- h:field{ t = | index =, part =, gravity = } -------------------------------------------- */
 
-static lsim *upsim(lua_State *L)
+static lsim *upsim(lua_State *L, const char *fn)
 {
     lsim *u = lua_touserdata(L, lua_upvalueindex(1));
-    if (!u || (!u->s && !u->d)) luaL_error(L, "history: the simulation is gone");
+    if (!u || (!u->s && !u->d)) luaL_error(L, "%s: attempt to use a freed ballast.Simulation", fn);
     return u;
 }
 
 static int hist_field(lua_State *L)
 {
     const char *fn = "history:field";
-    lsim *u = upsim(L);
+    lsim *u = upsim(L, fn);
     luaL_checktype(L, 2, LUA_TTABLE);
     static const char *const keys[] = { "t", "index", "part", "gravity", NULL };
     bl_lua_checkopts(L, 2, fn, keys);
@@ -568,7 +568,7 @@ static int fields_frame(void *user, int f, const double *U6, const double *Sv)
 static int hist_fields(lua_State *L)
 {
     const char *fn = "history:fields";
-    lsim *u = upsim(L);
+    lsim *u = upsim(L, fn);
     luaL_checktype(L, 2, LUA_TTABLE);
     static const char *const keys[] = { "fields", "every", "from", "to", "nodes", "part",
                                         "gravity", NULL };
@@ -695,7 +695,7 @@ static int pvd_frame(void *user, int f, const double *U6, const double *Sv)
 static int hist_write_pvd(lua_State *L)
 {
     const char *fn = "history:write_pvd";
-    lsim *u = upsim(L);
+    lsim *u = upsim(L, fn);
     const char *dir = luaL_checkstring(L, 2);
     if (lua_isnoneornil(L, 3)) lua_settop(L, 2), lua_newtable(L);
     luaL_checktype(L, 3, LUA_TTABLE);

@@ -11,7 +11,7 @@
 static const bl_hist *hist_of_sim(lua_State *L, int idx)
 {
     lsim *u = luaL_checkudata(L, idx, "ballast.Simulation");
-    if (!u->s && !u->d) luaL_error(L, "history:plot: the simulation is gone");
+    if (!u->s && !u->d) bl_lua_freed(L, idx, "ballast.Simulation");
     return u->s ? bl_sim_history(u->s) : bl_direct_history(u->d);
 }
 
@@ -175,6 +175,6 @@ int bl_lua_sim_hist_plot(lua_State *L)
         lua_getfield(L, 2, pass[i]);
         lua_setfield(L, pt, pass[i]);
     }
-    lua_call(L, 1, 1);
+    bl_lua_call_as(L, 1, 1, "history:plot");
     return 1;
 }

@@ -34,6 +34,7 @@ static bl_profile *profile(lua_State *L, int wi, int k, const char *which, const
         luaL_error(L, "%s must be a table { wheel =, rail = }", fn);
     }
     if (t == LUA_TUSERDATA) {
+        bl_lua_checkudata_field(L, -1, fn, which, "ballast.Profile");
         bl_profile *p = bl_lua_checkprofile(L, -1);
         lua_rawseti(L, keep, (int)luaL_len(L, keep) + 1);
         return p;

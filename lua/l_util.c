@@ -129,6 +129,121 @@ void bl_lua_checkopts(lua_State *L, int idx, const char *fn, const char *const k
     }
 }
 
+int bl_lua_freed(lua_State *L, int idx, const char *tname)
+{
+    if (idx > 0) return luaL_argerror(L, idx, lua_pushfstring(L, "attempt to use a freed %s", tname));
+    return luaL_error(L, "attempt to use a freed %s", tname);
+}
+
+void bl_lua_call_as(lua_State *L, int nargs, int nresults, const char *fn)
+{
+    if (lua_pcall(L, nargs, nresults, 0) == LUA_OK) return;
+    const char *msg = lua_type(L, -1) == LUA_TSTRING ? lua_tostring(L, -1) : NULL;
+    if (!msg || strstr(msg, fn)) lua_error(L);
+    luaL_where(L, 1);
+    lua_pushfstring(L, "%s: %s", fn, msg);
+    lua_concat(L, 2);
+    lua_error(L);
+}
+
+int bl_lua_index_method(lua_State *L, const char *tname)
+{
+    if (lua_type(L, 2) != LUA_TSTRING) return 0;
+    int top = lua_gettop(L);
+    luaL_getmetatable(L, tname);
+    if (lua_getfield(L, -1, "__methods") == LUA_TTABLE &&
+        lua_getfield(L, -1, lua_tostring(L, 2)) != LUA_TNIL) {
+        lua_replace(L, top + 1);
+        lua_settop(L, top + 1);
+        return 1;
+    }
+    lua_settop(L, top);
+    return 0;
+}
+
+void *bl_lua_checkudata_field(lua_State *L, int idx, const char *fn, const char *field,
+                              const char *tname)
+{
+    void *p = luaL_testudata(L, idx, tname);
+    if (!p) {
+        const char *got = luaL_typename(L, idx);
+        if (luaL_getmetafield(L, idx, "__name") == LUA_TSTRING) got = lua_tostring(L, -1);
+        luaL_error(L, "%s: field '%s' must be a %s, got %s", fn, field, tname, got);
+    }
+    return p;
+}
+
+/* "%.17g" of a number for messages (lua_pushfstring has no %g) */
+static const char *num_str(char *buf, size_t n, lua_State *L, int idx)
+{
+    if (lua_isinteger(L, idx)) snprintf(buf, n, "%lld", (long long)lua_tointeger(L, idx));
+    else snprintf(buf, n, "%.17g", (double)lua_tonumber(L, idx));
+    return buf;
+}
+
+lua_Integer bl_lua_checkcount(lua_State *L, int idx, const char *fn, const char *what,
+                              lua_Integer lo, lua_Integer hi)
+{
+    lua_Integer v = 0;
+    if (lua_type(L, idx) != LUA_TNUMBER)
+        return luaL_error(L, "%s: %s must be an integer, got %s", fn, what, luaL_typename(L, idx));
+    if (lua_isinteger(L, idx)) v = lua_tointeger(L, idx);
+    else {
+        lua_Number x = lua_tonumber(L, idx);
+        char b[48];
+        if (x != floor(x) || !lua_numbertointeger(x, &v))
+            return bl_lua_errorf(L, "%s: %s must be an integer, got %s", fn, what,
+                                 num_str(b, sizeof b, L, idx));
+    }
+    if (v < lo || v > hi) {
+        char b[48];
+        return bl_lua_errorf(L, "%s: %s must be an integer in %lld..%lld, got %s", fn, what,
+                             (long long)lo, (long long)hi, num_str(b, sizeof b, L, idx));
+    }
+    return v;
+}
+
+int bl_lua_checkint(lua_State *L, int arg)
+{
+    lua_Integer v = luaL_checkinteger(L, arg);
+    if (v <= -INT_MAX || v >= INT_MAX)
+        luaL_argerror(L, arg, lua_pushfstring(L, "integer out of range, got %I", (LUAI_UACINT)v));
+    return (int)v;
+}
+
+lua_Integer bl_lua_optcount_field(lua_State *L, int idx, const char *fn, const char *field,
+                                  lua_Integer def, lua_Integer lo, lua_Integer hi)
+{
+    if (lua_getfield(L, idx, field) == LUA_TNIL) {
+        lua_pop(L, 1);
+        return def;
+    }
+    char what[96];
+    snprintf(what, sizeof what, "field '%s'", field);
+    lua_Integer v = bl_lua_checkcount(L, -1, fn, what, lo, hi);
+    lua_pop(L, 1);
+    return v;
+}
+
+double bl_lua_optfinite_field(lua_State *L, int idx, const char *fn, const char *field,
+                              double def)
+{
+    double v = bl_lua_optnumber_field(L, idx, fn, field, def);
+    if (!isfinite(v)) bl_lua_errorf(L, "%s: field '%s' must be a finite number, got %g", fn, field, v);
+    return v;
+}
+
+void bl_lua_check_steps(lua_State *L, const char *fn, const char *what, double span, double h,
+                        const char *unit)
+{
+    if (!isfinite(span)) bl_lua_errorf(L, "%s: %s: a run of %g s is not a finite duration", fn, what, span);
+    if (!(h > 0) || !isfinite(h) || span <= 0) return;
+    double n = span / h;
+    if (!(n <= BL_LUA_MAX_STEPS))
+        bl_lua_errorf(L, "%s: %s: %g s / %g s = %.3g %s (at most %.0f)", fn, what, span, h, n,
+                      unit, BL_LUA_MAX_STEPS);
+}
+
 static int field_type(lua_State *L, int idx, const char *field)
 {
     return lua_getfield(L, idx, field);
@@ -139,6 +254,12 @@ static void bad_field(lua_State *L, const char *fn, const char *field, const cha
     luaL_error(L, "%s: field '%s' must be %s, got %s", fn, field, want, luaL_typename(L, -1));
 }
 
+/* a NaN given for a number: no parameter means "not a number" */
+static void nan_field(lua_State *L, const char *fn, const char *field)
+{
+    luaL_error(L, "%s: field '%s' is NaN; a number is needed", fn, field);
+}
+
 double bl_lua_optnumber_field(lua_State *L, int idx, const char *fn, const char *field,
                               double def)
 {
@@ -146,6 +267,7 @@ double bl_lua_optnumber_field(lua_State *L, int idx, const char *fn, const char 
     double v = def;
     if (t == LUA_TNUMBER) v = lua_tonumber(L, -1);
     else if (t != LUA_TNIL) bad_field(L, fn, field, "a number");
+    if (t == LUA_TNUMBER && isnan(v)) nan_field(L, fn, field); /* never meant */
     lua_pop(L, 1);
     return v;
 }
@@ -156,6 +278,7 @@ double bl_lua_checknumber_field(lua_State *L, int idx, const char *fn, const cha
     if (t == LUA_TNIL) luaL_error(L, "%s: missing required field '%s'", fn, field);
     if (t != LUA_TNUMBER) bad_field(L, fn, field, "a number");
     double v = lua_tonumber(L, -1);
+    if (isnan(v)) nan_field(L, fn, field);
     lua_pop(L, 1);
     return v;
 }
@@ -163,15 +286,9 @@ double bl_lua_checknumber_field(lua_State *L, int idx, const char *fn, const cha
 lua_Integer bl_lua_optinteger_field(lua_State *L, int idx, const char *fn, const char *field,
                                     lua_Integer def)
 {
-    int t = field_type(L, idx, field);
-    lua_Integer v = def;
-    if (t == LUA_TNUMBER && lua_isinteger(L, -1)) v = lua_tointeger(L, -1);
-    else if (t == LUA_TNUMBER) {
-        lua_Number x = lua_tonumber(L, -1);
-        if (!lua_numbertointeger(x, &v) || (lua_Number)v != x) bad_field(L, fn, field, "an integer");
-    } else if (t != LUA_TNIL) bad_field(L, fn, field, "an integer");
-    lua_pop(L, 1);
-    return v;
+    /* every caller keeps the value in an int (and many turn a 1-based index into a 0-based
+     * one): out of that range is an error, not a wrap or an overflow of i - 1 */
+    return bl_lua_optcount_field(L, idx, fn, field, def, -(INT_MAX - 1), INT_MAX - 1);
 }
 
 int bl_lua_optboolean_field(lua_State *L, int idx, const char *fn, const char *field, int def)
@@ -351,8 +468,10 @@ static int l_checkopts(lua_State *L)
     if (n > 256) return luaL_error(L, "ballast.checkopts: too many accepted keys");
     const char *keys[257];
     for (lua_Integer i = 1; i <= n; i++) {
-        lua_geti(L, 2, i);
-        keys[i - 1] = luaL_checkstring(L, -1);
+        if (lua_geti(L, 2, i) != LUA_TSTRING)
+            return luaL_error(L, "ballast.checkopts: accepted[%d] must be a key name (a string), got %s",
+                              (int)i, luaL_typename(L, -1));
+        keys[i - 1] = lua_tostring(L, -1);
         lua_pop(L, 1); /* the string is kept alive by the keys table */
     }
     keys[n] = NULL;

@@ -137,6 +137,11 @@ static int check_input(bl_ctx *ctx, const double *v, int n, double dt, const bl_
                                    "are needed", n);
     if (!isfinite(dt) || dt <= 0) return bl_ctx_error(ctx, BL_EINVAL, "dt = %g must be a "
                                                       "finite sampling interval > 0 s", dt);
+    /* a sampling rate 1/dt or a record n dt out of the double range (dt = 1e-320) would
+     * make the band search below run forever (no band ends above an infinite Nyquist) */
+    if (!isfinite(1.0 / dt) || !isfinite(n * dt))
+        return bl_ctx_error(ctx, BL_EINVAL, "dt = %g s gives a sampling rate %g Hz and a record of "
+                            "%g s: out of range", dt, 1.0 / dt, n * dt);
     for (int i = 0; i < n; i++)
         if (!isfinite(v[i])) return bl_ctx_error(ctx, BL_EINVAL, "v[%d] (0-based) = %g is not "
                                                  "finite", i, v[i]);

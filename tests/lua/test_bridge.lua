@@ -148,7 +148,7 @@ local mg, lg = bridge.approach(short)
 mg:gravity{ 0, 0, -9.81 }
 local rg = mg:solve_static()
 local _, _, fzg = rg:total_reaction()
-T.near(fzg, mg.mass * 9.81, 1e-9, "short bridge: reactions carry the weight")
+T.near(fzg, mg.total_mass * 9.81, 1e-9, "short bridge: reactions carry the weight")
 local stray = 0
 for i = 1, mg.nnodes, 7 do
   local x, y, z = mg:node(i)

@@ -24,7 +24,7 @@ T.eq(m:count("hex8"), 2, "hexes")
 T.eq(m:count("beam"), 3, "beams")
 T.eq(#m.parts, 6, "parts")
 local pipe = math.pi * (0.05 ^ 2 - 0.04 ^ 2)
-T.near(m.mass, 2500 + 1800 + pipe * 3 * 7850 + 150, 1e-12, "total mass rho V")
+T.near(m.total_mass, 2500 + 1800 + pipe * 3 * 7850 + 150, 1e-12, "total mass rho V")
 T.near(m:mass_of("Soil"), 1800, 1e-12, "part mass")
 T.check(tostring(m):find("hex8 2"), "tostring")
 
@@ -80,7 +80,7 @@ local out = T.tmp("lua_roundtrip.inp")
 m:export(out)
 local m2 = ballast.import(out)
 T.eq(tostring(m2), tostring(m), "round trip tostring")
-T.near(m2.mass, m.mass, 1e-14, "round trip mass")
+T.near(m2.total_mass, m.total_mass, 1e-14, "round trip mass")
 
 -- .msh with materials and sections -------------------------------------------------------
 local g = ballast.import(data .. "two_parts.msh", {

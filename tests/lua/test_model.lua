@@ -97,7 +97,7 @@ do
   m:material{ name = "b", E = 1e12, nu = 0.2, rho = 2000 }
   m:block{ corners = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0},
                       {0, 0, 1}, {2, 0, 3}, {2, 1, 3}, {0, 1, 1}}, n = {3, 2, 2}, part = "slab" }
-  T.near(m.mass, 2000 * 4, 1e-12, "sloped block mass = rho * 4 m^3")
+  T.near(m.total_mass, 2000 * 4, 1e-12, "sloped block mass = rho * 4 m^3")
   local bottom = m:select{ plane = { point = {0, 0, 0}, normal = {0, 0, 1} } }
   local k = 1e5
   T.eq(m:spring{ a = bottom, ground = true, k = k, dir = "z", part = "pads" }, #bottom, "springs")

@@ -198,7 +198,7 @@ T.eq(nrest, #h.t, "two-run plot: every sample of the second run")
 T.near(last20, hr.probes.mid.uz[#hr.t], 1e-9, "two-run plot: the first run's values")
 -- errors name the function and the value (a %g in a Lua error format once gave
 -- "invalid option '%g' to 'lua_pushfstring'")
-T.raises(function() hr:field{ t = 0 / 0 } end, "history:field: t = %-?nan s is outside the history", "t = NaN")
+T.raises(function() hr:field{ t = 0 / 0 } end, "history:field: field 't' is NaN", "t = NaN")
 T.raises(function() hr:fields{ fields = "uz", from = 0.05, to = 0.01 } end, "to = 0%.01 s is before from = 0%.05 s", "to < from")
 T.raises(function() hr:animate{ out = T.tmp("x.png"), span = -1 } end, "span = %-1 must be > 0", "negative span")
 T.raises(function() hr:animate{ field = "uz" } end, "missing required field 'path'", "animate without path")

@@ -46,9 +46,9 @@ T.eq(#sl, ns * (2 * c.seat + c.mid + 1), "sleeper node count")
 m:gravity{ 0, 0, -9.81 }
 local r = m:solve_static()
 local fx, fy, fz = r:total_reaction()
-T.near(fz, m.mass * 9.81, 1e-9, "vertical reactions carry the whole weight")
-T.abs(fx, 0, 1e-6 * m.mass, "no net x reaction")
-T.abs(fy, 0, 1e-6 * m.mass, "no net y reaction")
+T.near(fz, m.total_mass * 9.81, 1e-9, "vertical reactions carry the whole weight")
+T.abs(fx, 0, 1e-6 * m.total_mass, "no net x reaction")
+T.abs(fy, 0, 1e-6 * m.total_mass, "no net y reaction")
 local bottom = m:select{ set = "bottom" }
 T.eq(#bottom, (nx + 1) * (ny_soil + 1), "bottom set: one soil plane")
 local zbot = -0.735 - 0.25 - 8.32
