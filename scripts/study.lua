@@ -414,12 +414,19 @@ end
 --- study.options(arg, defaults) -> outdir, opts: --resolution r, --speeds 15,30, --jobs n, --fresh
 -- (outdir default: "<script name>-out", so two studies never resume each other's cases)
 function M.options(argv, defaults)
+  if argv ~= nil and type(argv) ~= "table" then
+    error("study.options: argv must be the script's arg table (or nil), got " .. type(argv), 2)
+  end
+  if defaults ~= nil and type(defaults) ~= "table" then
+    error("study.options: defaults must be a table (or nil), got " .. type(defaults), 2)
+  end
   local o = {}
   for k, v in pairs(defaults or {}) do o[k] = v end
   local out
   local i = 1
   while argv and argv[i] do
     local a = argv[i]
+    if type(a) ~= "string" then error("study.options: argv[" .. i .. "] must be a string, got " .. type(a), 2) end
     if a == "--resolution" then o.resolution = tonumber(argv[i + 1]); i = i + 2
     elseif a == "--speeds" then
       o.speeds = {}

@@ -239,9 +239,16 @@ local function torture(e)
     local ok, err = call(fn, self, copyargs(good))
     return not ok and err or nil
   end
+  local fp_before = e.fingerprint and e.fingerprint()
   local function try(args, field, what, dot)
     if TRACE2 then io.stderr:write("  ", what, "\n") end
     local ok, err = call(fn, self, args, dot)
+    if e.fingerprint then
+      -- a call that raised leaves the object as it was (no half-built beam or block)
+      local fp = e.fingerprint()
+      if not ok and fp ~= fp_before then report(fn .. "|state", what .. " raised but changed the object: " .. tostring(err)) end
+      fp_before = fp
+    end
     if not ok and not (e.skip and field and e.skip[field] and err:find(e.skip[field])) then
       check_error(err, fn, short, field, what, e.names, baseline)
     end
@@ -338,35 +345,35 @@ local ENTRIES = {
   { "ballast.contact.wheel_rail", args = { wheel_rail_args() },
     skip = { r0 = "exceeds max_force", position = "exceeds max_force" } },  -- deep penetration: named by its force
   -- Model
-  { "Model:material", self = V, args = { { name = "m2", E = 1e9, nu = 0.2, rho = 1000, alpha = 0,
+  { "Model:material", self = V, fingerprint = function() return V:fingerprint() end, args = { { name = "m2", E = 1e9, nu = 0.2, rho = 1000, alpha = 0,
                                            beta = 0 } } },
-  { "Model:section", self = V, args = { { name = "s2", A = 0.01, Iyy = 1e-5, Izz = 1e-5, J = 2e-5,
+  { "Model:section", self = V, fingerprint = function() return V:fingerprint() end, args = { { name = "s2", A = 0.01, Iyy = 1e-5, Izz = 1e-5, J = 2e-5,
                                           k = 0.8 } } },
-  { "Model:part", self = V, args = { { name = "p2", hex = "full" } } },
-  { "Model:block", self = V, args = { { box = { { 10, 0, 0 }, { 11, 1, 1 } }, n = { 1, 1, 1 },
+  { "Model:part", self = V, fingerprint = function() return V:fingerprint() end, args = { { name = "p2", hex = "full" } } },
+  { "Model:block", self = V, fingerprint = function() return V:fingerprint() end, args = { { box = { { 10, 0, 0 }, { 11, 1, 1 } }, n = { 1, 1, 1 },
                                         material = "steel", ratio = { 1, 1, 1 } } } },
-  { "Model:beam", self = V, args = { { from = { 0, 5, 0 }, to = { 1, 5, 0 }, n = 1, section = "sq",
+  { "Model:beam", self = V, fingerprint = function() return V:fingerprint() end, args = { { from = { 0, 5, 0 }, to = { 1, 5, 0 }, n = 1, section = "sq",
                                        material = "steel" } } },
-  { "Model:spring", self = V, args = { { a = 1, ground = true, k = 1e6, c = 10, dir = "z" } } },
-  { "Model:mass", self = V, args = { { at = 2, m = 1 } } },
-  { "Model:select", self = V, args = { { near = { 2, 0, 0 }, tol = 1e-6 } } },
-  { "Model:set", self = V, args = { "s", V:select{ near = { 0, 0, 0 } } } },
-  { "Model:fix", self = V, args = { { nodes = { 1 }, dof = "ux", value = 0 } } },
-  { "Model:load", self = V, args = { { nodes = { Vmid }, force = { 0, 0, -1 } } } },
-  { "Model:gravity", self = V, args = { { 0, 0, -9.81 } } },
-  { "Model:solve_static", self = VB, args = { {} } },
-  { "Model:stresses", self = VB, args = { Vres } },
-  { "Model:merge", self = V, args = { { tol = 1e-8 } } },
-  { "Model:node", self = V, args = { 1 } },
-  { "Model:element", self = V, args = { 1 } },
-  { "Model:count", self = V, args = { "beam" } },
-  { "Model:mass_of", self = V, args = {} },
+  { "Model:spring", self = V, fingerprint = function() return V:fingerprint() end, args = { { a = 1, ground = true, k = 1e6, c = 10, dir = "z" } } },
+  { "Model:mass", self = V, fingerprint = function() return V:fingerprint() end, args = { { at = 2, m = 1 } } },
+  { "Model:select", self = V, fingerprint = function() return V:fingerprint() end, args = { { near = { 2, 0, 0 }, tol = 1e-6 } } },
+  { "Model:set", self = V, fingerprint = function() return V:fingerprint() end, args = { "s", V:select{ near = { 0, 0, 0 } } } },
+  { "Model:fix", self = V, fingerprint = function() return V:fingerprint() end, args = { { nodes = { 1 }, dof = "ux", value = 0 } } },
+  { "Model:load", self = V, fingerprint = function() return V:fingerprint() end, args = { { nodes = { Vmid }, force = { 0, 0, -1 } } } },
+  { "Model:gravity", self = V, fingerprint = function() return V:fingerprint() end, args = { { 0, 0, -9.81 } } },
+  { "Model:solve_static", self = VB, fingerprint = function() return VB:fingerprint() end, args = { {} } },
+  { "Model:stresses", self = VB, fingerprint = function() return VB:fingerprint() end, args = { Vres } },
+  { "Model:merge", self = V, fingerprint = function() return V:fingerprint() end, args = { { tol = 1e-8 } } },
+  { "Model:node", self = V, fingerprint = function() return V:fingerprint() end, args = { 1 } },
+  { "Model:element", self = V, fingerprint = function() return V:fingerprint() end, args = { 1 } },
+  { "Model:count", self = V, fingerprint = function() return V:fingerprint() end, args = { "beam" } },
+  { "Model:mass_of", self = V, fingerprint = function() return V:fingerprint() end, args = {} },
   { "Model:fingerprint", self = V, args = {} },
-  { "Model:export", self = V, args = { tmp("torture.inp") } },
-  { "Model:modal", self = V, args = { { count = 2, check = false, tol = 1e-13, block = 2 } } },
-  { "Model:modal", self = VM, args = { { range = { 0, 200 }, shift = -1, sturm = true, check = false,
+  { "Model:export", self = V, fingerprint = function() return V:fingerprint() end, args = { tmp("torture.inp") } },
+  { "Model:modal", self = V, fingerprint = function() return V:fingerprint() end, args = { { count = 2, check = false, tol = 1e-13, block = 2 } } },
+  { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end, args = { { range = { 0, 200 }, shift = -1, sturm = true, check = false,
       damping = { alpha = 0.1, beta = 1e-5 }, enrich = { nodes = { 2 }, dofs = { "uz" } } } } },
-  { "Model:modal", self = VM, args = { { count = 2, damping = { 0.01, 0.02 }, check = false } } },
+  { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end, args = { { count = 2, damping = { 0.01, 0.02 }, check = false } } },
   -- Selection (C __index: s:list(), s:nodes())
   { "Selection:list", self = Vsel, args = {} },
   { "Selection:nodes", self = Vsel, args = {} },
@@ -540,6 +547,26 @@ for _, e in ipairs(ENTRIES) do
     pcall(function() return o.nope, o.n, o.count end)
   end
 end
+-- every metamethod of every class called with the wrong object (Lua's io: __gc(5) raises)
+for name, mt in pairs(debug.getregistry()) do
+  if type(name) == "string" and name:match("^ballast%.%u") and type(mt) == "table" then
+    for _, mm in ipairs{ "__gc", "__tostring", "__len", "__index", "__add", "__sub", "__mul" } do
+      local f = rawget(mt, mm)
+      if type(f) == "function" then
+        for _, b in ipairs(BAD) do
+          if type(b[2]) ~= "userdata" or getmetatable(b[2]) ~= mt then
+            ncalls = ncalls + 1
+            local ok, err = pcall(f, b[2], "n")
+            if not ok and (type(err) ~= "string" or err:find("bad argument #%-")) then
+              report(name .. mm, name .. "." .. mm .. "(" .. b[1] .. "): " .. tostring(err))
+            end
+          end
+        end
+      end
+    end
+  end
+end
+
 -- history methods of a freed simulation; objects of a freed model or profile
 do
   local s, sm, smodes = fresh_sim()
@@ -579,6 +606,37 @@ do
   free(pr)
   local ok2, err2 = call("Rail:set_state", rl, pack({ q = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 } }))
   if not ok2 then check_error(err2, "Rail:set_state", "set_state", nil, "Rail:set_state with its profile freed") end
+end
+
+-- ---- the pure-Lua library (scripts/*.lua): wrong types only (a valid table builds a model) ----
+local seen_tables = {}   -- bridge.probe is track.probe: tortured (and named) once
+for _, mod in ipairs{ "track", "bridge", "study", "pretty" } do
+  local M = require("ballast." .. mod)
+  local fns = {}
+  local function collect(t, prefix)
+    for k, v in pairs(t) do
+      if type(k) == "string" and not k:match("^_") then
+        if type(v) == "function" then fns[#fns + 1] = { prefix .. k, v }
+        elseif type(v) == "table" and prefix == mod .. "." and not seen_tables[v] then
+          seen_tables[v] = true
+          collect(v, prefix .. k .. ".")
+        end
+      end
+    end
+  end
+  if type(M) == "table" then collect(M, mod .. ".") else fns[1] = { "ballast." .. mod, M } end
+  table.sort(fns, function(x, y) return x[1] < y[1] end)
+  for _, f in ipairs(fns) do
+    for _, b in ipairs(BAD) do
+      -- nil and {} are valid calls of the builders (a full default model: too slow here)
+      if b[1] ~= "nil" and b[1] ~= "{}" then
+        ncalls = ncalls + 1
+        local ok, err = pcall(f[2], b[2])
+        if not ok then check_error(err, f[1], f[1]:match("[%w_]+$"), nil, f[1] .. "(" .. b[1] .. ")",
+                                   { "ballast." .. f[1] }) end
+      end
+    end
+  end
 end
 
 -- ---- counts and durations: refused with the field named, never truncated or hung ----------
