@@ -312,8 +312,9 @@ static int m_beam(lua_State *L)
             luaL_error(L, "%s: give 'points' = {{x,y,z}, ...} or 'from' and 'to'", fn);
         np = 2;
     }
-    lua_Integer n = bl_lua_optinteger_field(L, 2, fn, "n", 1);
-    if (n < 1 || n > 1000000) luaL_error(L, "%s: field 'n' = %d must be >= 1", fn, (int)n);
+    /* at most 10^6 elements per segment (a finer beam is no mesh anyone needs; the limit keeps
+     * the node count of a many-segment path in an int) */
+    lua_Integer n = bl_lua_optcount_field(L, 2, fn, "n", 1, 1, 1000000);
     int sec = bl_lua_model_named_field(L, 2, fn, "section", m, bl_model_find_section, m->nsec,
                                        -2);
     int mat = bl_lua_model_named_field(L, 2, fn, "material", m, bl_model_find_material, m->nmat,

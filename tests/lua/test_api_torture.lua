@@ -656,7 +656,7 @@ refuses(function() return Vsys:run{ t_end = 1, every = 1e-320, progress = false 
 refuses(function() return V:modal{ count = 2 ^ 32 + 1, check = false } end, "count", "Model:modal{count = 2^32 + 1}")
 refuses(function() return V:modal{ count = 1.5, check = false } end, "count", "Model:modal{count = 1.5}")
 refuses(function() return V:beam{ from = { 0, 9, 0 }, to = { 1, 9, 0 }, n = 1e9, section = "sq", material = "steel" } end,
-  "'n'", "Model:beam{n = 1e9}")
+  "field 'n' must be an integer in 1..1000000, got 1000000000", "Model:beam{n = 1e9}")
 refuses(function() return V:beam{ from = { 0, 9, 0 }, to = { 1, 9, 0 }, n = 2 ^ 32 + 1, section = "sq", material = "steel" } end,
   "'n'", "Model:beam{n = 2^32+1}")
 refuses(function() return V:block{ box = { { 0, 9, 0 }, { 1, 10, 1 } }, n = { 2 ^ 20, 2 ^ 20, 2 ^ 20 }, material = "steel" } end,
