@@ -195,8 +195,9 @@ static double *read_deform(lua_State *L, int idx, const char *fn, int nn, lua_In
     } else if (has_method(L, idx, "field")) {
         return read_components(L, idx, fn, nn);
     }
-    int t = lua_type(L, idx);
-    if (t != LUA_TTABLE && t != LUA_TUSERDATA)
+    int t = lua_type(L, idx), has_len = 0;
+    if (t == LUA_TUSERDATA && luaL_getmetafield(L, idx, "__len") != LUA_TNIL) has_len = 1, lua_pop(L, 1);
+    if (t != LUA_TTABLE && !has_len) /* a userdata of another class has no length */
         luaL_error(L, "%s: deform must be an array of displacements or an object with "
                    ":displacements(), got %s", fn, luaL_typename(L, idx));
     lua_Integer len = luaL_len(L, idx);

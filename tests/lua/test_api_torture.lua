@@ -40,7 +40,8 @@ end
 -- printed, not failed, until fixed -- then this list is emptied
 local PENDING = {
   "^Modes:[%w_]+|gc$",
-  "^Model:modal|range|", "^Model:modal|shift|", "^Model:modal|enrich|",
+  "^Model:modal|range|", "^Model:modal|shift|", "^Model:modal|enrich|", "^Model:modal|dofs|",
+  "^Model:modal|nodes|", "^Model:modal|alpha|",
 }
 local function pending(key)
   for _, p in ipairs(PENDING) do if key:find(p) then return true end end
@@ -277,6 +278,34 @@ local function torture(e)
             -- a missing field may be optional (then success is fine) or required (named)
             try(a, k, fn .. "{" .. k .. " = " .. b[1] .. "}")
           end
+        end
+      end
+      -- one level down: a parameter table in a field (enrich = {nodes =}) or the first of a
+      -- list of them (loads = {{path =, speed =}}): each of its fields replaced the same way
+      for _, k in ipairs(keys) do
+        local v = good[i][k]
+        local sub, path = nil, nil
+        if is_params(v) then sub, path = v, { k }
+        elseif type(v) == "table" and getmetatable(v) == nil and is_params(v[1]) then sub, path = v[1], { k, 1 } end
+        if sub and not e.nofields then
+          local skeys = {}
+          for sk in pairs(sub) do skeys[#skeys + 1] = sk end
+          table.sort(skeys)
+          for _, sk in ipairs(skeys) do
+            for _, b in ipairs(BAD_SHORT) do
+              local a = copyargs(good)
+              local t = a[i]
+              for _, pk in ipairs(path) do t = t[pk] end
+              t[sk] = b[2]
+              try(a, sk, fn .. "{" .. table.concat(path, ".") .. "." .. sk .. " = " .. b[1] .. "}")
+            end
+          end
+          local a = copyargs(good)
+          local t = a[i]
+          for _, pk in ipairs(path) do t = t[pk] end
+          t.zz_unknown = 1
+          local ok = try(a, "zz_unknown", fn .. "{" .. table.concat(path, ".") .. ".zz_unknown = 1}")
+          if ok then report(fn .. "|unknown." .. k, fn .. ": unknown field " .. k .. ".zz_unknown accepted") end
         end
       end
       local a = copyargs(good)
