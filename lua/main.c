@@ -12,7 +12,13 @@
  * The global `ballast` is preloaded (require "ballast" returns it too).  Script errors print
  * "file.lua:LINE: message" and a traceback to stderr; the exit status is then 1.  Ctrl-C
  * stops a running script (core loops poll the interrupt flag; Lua code is stopped by a hook),
- * which then exits with status 130.
+ * which then exits with status 130.  When the core saw the Ctrl-C and stopped its computation
+ * (the flag consumed), the binding decides: most raise "interrupted by user during <what>";
+ * sim:run returns the history so far (h.interrupted = true) and the script goes on (to write
+ * it; a second Ctrl-C stops the script).  SIGTERM (a scheduler, kill) is handled the same
+ * way, but sticky: every later core computation stops at once too, and the process exits
+ * with status 143 (128 + SIGTERM) after the script (or the REPL command) ends, so nothing is
+ * left half-written by a kill in the middle of a write (tests/py/test_interrupt.py).
  */
 #include <signal.h>
 #include <stdio.h>
@@ -34,18 +40,24 @@
 /* Signal handling state of this process (the executable, not core, so a static is fine). */
 static lua_State *volatile g_L;
 static bl_ctx *volatile g_ctx;
-static volatile sig_atomic_t g_interrupted;
+static volatile sig_atomic_t g_interrupted, g_terminated;
 
 static void stop_hook(lua_State *L, lua_Debug *ar)
 {
     (void)ar;
     lua_sethook(L, NULL, 0, 0);
-    luaL_error(L, "interrupted by user (Ctrl-C)");
+    /* the core consumed the interrupt: the binding returned its partial result on purpose
+     * (sim:run's history); a SIGTERM stays pending for the next core computation */
+    if (g_ctx && !g_ctx->interrupt) {
+        if (g_terminated) g_ctx->interrupt = 1;
+        return;
+    }
+    luaL_error(L, g_terminated ? "terminated (SIGTERM)" : "interrupted by user (Ctrl-C)");
 }
 
 static void on_sigint(int sig)
 {
-    (void)sig;
+    if (sig == SIGTERM) g_terminated = 1;
     g_interrupted = 1;
     if (g_ctx) bl_ctx_interrupt(g_ctx);
     if (g_L) lua_sethook(g_L, stop_hook, LUA_MASKCALL | LUA_MASKRET | LUA_MASKCOUNT, 1);
@@ -82,23 +94,35 @@ int bl_runner_take_interrupt(lua_State *L)
     return was;
 }
 
+/* After a SIGTERM: the command or script has ended (its outputs complete or not started);
+ * exit with the conventional status of a terminated process. */
+static void terminate_now(void)
+{
+    fprintf(stderr, "ballast: terminated (SIGTERM)\n");
+    fflush(NULL);
+    exit(128 + SIGTERM);
+}
+
 int bl_docall(lua_State *L, int narg, int nres)
 {
     int base = lua_gettop(L) - narg;
     lua_pushcfunction(L, msghandler);
     lua_insert(L, base);
     g_L = L;
-    struct sigaction sa, old;
+    struct sigaction sa, old, oldterm;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_sigint;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old);
+    sigaction(SIGTERM, &sa, &oldterm);
     int status = lua_pcall(L, narg, nres, base);
     sigaction(SIGINT, &old, NULL);
+    sigaction(SIGTERM, &oldterm, NULL);
     lua_sethook(L, NULL, 0, 0);
     g_L = NULL;
     if (g_ctx) g_ctx->interrupt = 0;
     lua_remove(L, base);
+    if (status == LUA_OK && g_terminated) terminate_now();
     if (status == LUA_OK) g_interrupted = 0; /* a late Ctrl-C after success is dropped */
     return status;
 }
@@ -110,6 +134,7 @@ void bl_report(lua_State *L, int status)
     fprintf(stderr, "%s\n", msg ? msg : "(error without message)");
     fflush(stderr);
     lua_pop(L, 1);
+    if (g_terminated) terminate_now();   /* the REPL does not go on after a SIGTERM */
 }
 
 static void print_usage(FILE *f, const char *prog)
