@@ -349,11 +349,13 @@ static void read_field(lua_State *L, int opt, const char *fn, const bl_model *m,
         lua_getfield(L, deform_obj, "field");
         lua_pushvalue(L, deform_obj);
         lua_pushvalue(L, vidx);
-        lua_call(L, 2, 1);
+        bl_lua_call_as(L, 2, 1, fn); /* "ballast.render: StaticResult:field: ..." */
         lua_replace(L, vidx);
         t = lua_type(L, vidx);
     }
-    if (t != LUA_TTABLE && t != LUA_TUSERDATA)
+    int has_len = 0;
+    if (t == LUA_TUSERDATA && luaL_getmetafield(L, vidx, "__len") != LUA_TNIL) has_len = 1, lua_pop(L, 1);
+    if (t != LUA_TTABLE && !has_len)
         luaL_error(L, "%s: field must be a name or an array of numbers, got %s", fn,
                    luaL_typename(L, vidx));
     lua_Integer len = luaL_len(L, vidx);

@@ -41,7 +41,7 @@ end
 local PENDING = {
   "^Modes:[%w_]+|gc$",
   "^Model:modal|range|", "^Model:modal|shift|", "^Model:modal|enrich|", "^Model:modal|dofs|",
-  "^Model:modal|nodes|", "^Model:modal|alpha|",
+  "^Model:modal|nodes|", "^Model:modal|alpha|", "^Modes:receptance|out|",
 }
 local function pending(key)
   for _, p in ipairs(PENDING) do if key:find(p) then return true end end
@@ -343,11 +343,15 @@ local ENTRIES = {
   { "ballast.progress", args = { { label = "x", total = 3, unit = "it" } } },
   { "ballast.model", args = { { merge_tol = 1e-8, beam_solid = "curl", beam_solid_scale = 1,
                                 incompatible = "condensed" } } },
+  { "ballast.system", args = { { gravity = { 0, 0, -9.81 }, integrator = "abm", dt = 1e-3, order = 4,
+                                 projection = true, tolerance = 1e-10 } } },
   { "ballast.system", args = { { integrator = "rk4", dt = 1e-3 } } },
   { "ballast.import", args = { SRC .. "/tests/data/does_not_exist.inp" } },
   { "ballast.load_modes", args = { tmp("torture_none.modes"), P } },
   { "ballast.write_vtu", args = { PB, tmp("torture.vtu") } },
   { "ballast.write_pvd", args = { tmp("torture.pvd"), { { file = "a.vtu", time = 0 } } } },
+  { "ballast.render", args = { { model = PB, deform = Pres, scale = 10, field = "uz", colormap = "viridis",
+      camera = "side", size = { 16, 16 }, symmetric = true, edges = false, out = tmp("torture_r2.png") } } },
   { "ballast.render", args = { { model = PB, size = { 16, 16 }, out = tmp("torture_r.png") } } },
   { "ballast.render_sequence", args = { { model = PB, size = { 16, 16 }, ffmpeg = false,
       frames = { { deform = Pres, scale = 1 } }, out = tmp("torture_seq.png") } } },
@@ -383,6 +387,15 @@ local ENTRIES = {
                                         material = "steel", ratio = { 1, 1, 1 } } } },
   { "Model:beam", self = V, fingerprint = function() return V:fingerprint() end, args = { { from = { 0, 5, 0 }, to = { 1, 5, 0 }, n = 1, section = "sq",
                                        material = "steel" } } },
+  { "Model:block", self = V, args = { { corners = { { 20, 0, 0 }, { 21, 0, 0 }, { 21, 1, 0 }, { 20, 1, 0 },
+      { 20, 0, 1 }, { 21, 0, 1 }, { 21, 1, 1 }, { 20, 1, 1 } }, n = 1, material = "steel", hex = "incompatible",
+      merge = false } } },
+  { "Model:spring", self = V, args = { { a = 1, b = 2, k = 1e6, c = 1, dir = "axial", part = "p2" } },
+    skip = { a = "appears twice", b = "appears twice" } },  -- a list a = {1, 2, 3} pairs node 2 with itself
+  { "Model:select", self = V, args = { { box = { { -1, -1, -1 }, { 1, 1, 1 } }, elements = false } } },
+  { "Model:select", self = V, args = { { plane = { point = { 0, 0, 0 }, normal = { 1, 0, 0 }, tol = 1e-6 } } } },
+  { "Model:select", self = V, args = { { where = function(x, y, z) return x < 1 end, set = "s" } } },
+  { "Model:select", self = V, args = { { elements = true, part = "p2" } } },
   { "Model:spring", self = V, fingerprint = function() return V:fingerprint() end, args = { { a = 1, ground = true, k = 1e6, c = 10, dir = "z" } } },
   { "Model:mass", self = V, fingerprint = function() return V:fingerprint() end, args = { { at = 2, m = 1 } } },
   { "Model:select", self = V, fingerprint = function() return V:fingerprint() end, args = { { near = { 2, 0, 0 }, tol = 1e-6 } } },
@@ -419,6 +432,8 @@ local ENTRIES = {
   { "Modes:restrict", self = Vmodes, args = { { 1, 2 } } },
   { "Modes:participation", self = Vmodes, args = { "z", V } },
   { "Modes:receptance", self = Vmodes, args = { { node = Vmid, dof = "uz", freqs = { 1, 10 } } } },
+  { "Modes:receptance", self = Vmodes, args = { { node = Vmid, dof = "uz", freqs = { 1, 10 }, response = Vmid,
+      response_dof = "uy", out = tmp("torture_rec.png"), title = "t" } } },
   { "Modes:truncate", self = Vmodes, args = { 3 } },
   { "Modes:set_damping", self = Vmodes, args = { 0.02 } },
   { "Modes:write_vtu", self = Vmodes, args = { tmp("torture_modes.vtu"), V } },
@@ -448,6 +463,8 @@ local ENTRIES = {
   { "System:integrator", self = Vsys, args = { "rk4" } },
   { "System:step", self = Vsys, args = { 1 } },
   { "System:run", self = Vsys, args = { { t_end = 0.003, every = 0.001, progress = false } } },
+  { "System:run", self = Vsys, args = { { duration = 0.002, every = 0.001, progress = false,
+                                          probes = { { body = Vbody, at = { 0, 0, 0 } } } } } },
   { "System:history", self = Vsys, args = {} },
   { "System:state", self = Vsys, args = { Vbody } },
   { "System:set_state", self = Vsys, args = { Vbody, { velocity = { 0, 0, 0 } } } },
@@ -681,7 +698,7 @@ refuses(function() return Vsys:step(2 ^ 32 + 1) end, "step count", "System:step(
 refuses(function() return Vsys:step(-1) end, "step count", "System:step(-1)")
 refuses(function() return Vsys:step(1.5) end, "integer", "System:step(1.5)")
 refuses(function() return Vsys:run{ t_end = 1e300, progress = false } end, "steps", "System:run{t_end = 1e300}")
-refuses(function() return Vsys:run{ t_end = 1, every = 1e-320, progress = false } end, "every", "System:run{every = 1e-320}")
+refuses(function() return Vsys:run{ duration = 1, every = 1e-320, progress = false } end, "every", "System:run{every = 1e-320}")
 refuses(function() return V:modal{ count = 2 ^ 32 + 1, check = false } end, "count", "Model:modal{count = 2^32 + 1}")
 refuses(function() return V:modal{ count = 1.5, check = false } end, "count", "Model:modal{count = 1.5}")
 refuses(function() return V:beam{ from = { 0, 9, 0 }, to = { 1, 9, 0 }, n = 1e9, section = "sq", material = "steel" } end,
@@ -734,5 +751,16 @@ do
 end
 
 flush_reports()
+do
+  local fns, tabled = {}, {}
+  for _, e in ipairs(ENTRIES) do
+    fns[e[1]] = true
+    for _, v in ipairs(e.args or {}) do if is_params(v) then tabled[e[1]] = true end end
+  end
+  local nf, nt = 0, 0
+  for _ in pairs(fns) do nf = nf + 1 end
+  for _ in pairs(tabled) do nt = nt + 1 end
+  print(string.format("torture: %d functions and methods, %d of them take a parameter table", nf, nt))
+end
 print("torture calls:", ncalls, string.format("(%.1f s)", ballast.clock() - t0))
 T.done()
