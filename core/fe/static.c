@@ -17,6 +17,7 @@
 #include <lapacke.h>
 
 #include "progress.h"
+#include "membudget.h"
 #include "static.h"
 
 /* Describe free equation j as "node 123 at (x, y, z) (uz)". */
@@ -215,6 +216,28 @@ static int rigid_error(bl_assembly *a, int nrigid, int col)
                         "at %s", where);
 }
 
+/* Memory the factorization will take, checked after the ordering (nnz(L) known) and before
+ * the numeric factorization: the factor (its values and about a quarter more for the
+ * supernodal indices) and a few vectors of n.  The limit is as for the modal solve
+ * (modal_work.c): the memory budget (membudget.h) when the user set one, else all the
+ * available memory (a factorization cannot stream). */
+static int memory_check(bl_assembly *a, double lnz)
+{
+    const char *src = NULL;
+    double budget = bl_mem_budget(&src), need = 1.25 * 8 * lnz + 8.0 * 8 * a->dof->neq;
+    int dflt = src && !strncmp(src, "half", 4);
+    if (dflt) budget *= 2;
+    if (need <= budget) return BL_OK;
+    char b1[32], b2[32];
+    bl_mem_format(need, b1, sizeof b1);
+    bl_mem_format(budget, b2, sizeof b2);
+    return bl_ctx_error(a->ctx, BL_ENOMEM, "static: the factorization of K (%d DOF, %.3g "
+                        "nonzeros in the factor) needs about %s but %s %s: use a coarser mesh "
+                        "or raise the limit (ballast.options{ memory = } or BALLAST_MEMORY)",
+                        a->dof->neq, lnz, b1, dflt ? "the machine has" : "the memory budget is",
+                        b2);
+}
+
 int bl_static_check(bl_assembly *a, cholmod_factor **Lout, int *nrigid)
 {
     if (Lout) *Lout = NULL;
@@ -229,6 +252,10 @@ int bl_static_check(bl_assembly *a, cholmod_factor **Lout, int *nrigid)
     cholmod_factor *L = cholmod_analyze(a->K, cc);
     if (!L) return bl_ctx_error(a->ctx, BL_ENOMEM, "static: the ordering of K (%d DOF) failed: "
                                 "%s", a->dof->neq, bl_cholmod_why(cc));
+    if ((st = memory_check(a, cc->lnz))) {
+        cholmod_free_factor(&L, cc);
+        return st;
+    }
     cholmod_factorize(a->K, L, cc);
     int failed = cc->status == CHOLMOD_NOT_POSDEF;
     if (cc->status < CHOLMOD_OK) {

@@ -7,6 +7,8 @@
  *     assembly's finiteness check of every element matrix catches the rest: rho, beta, the
  *     shear coefficients, point masses); a non-finite load, gravity or
  *     prescribed value -> naming the node and DOF; the static solve stops there too;
+ *     A static solve whose factorization exceeds the memory budget is refused before it
+ *     starts (BL_ENOMEM naming the option to change);
  *  2. mbs: a stiff oscillator integrated with a step 100x beyond RK4's stability limit
  *     diverges -> BL_EDIVERGE naming the time and the body; the history keeps the rows up
  *     to the last good step (finite, before the failure time);
@@ -46,7 +48,7 @@ static bl_model *model(bl_ctx *ctx)
     const double c[8][3] = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0},
                             {0, 0, 0.5}, {2, 0, 0.5}, {2, 1, 0.5}, {0, 1, 0.5}};
     memcpy(o.corner, c, sizeof c);
-    o.n[0] = 2, o.n[1] = 1, o.n[2] = 1, o.mat = im, o.part = ip, o.variant = -1;
+    o.n[0] = 2, o.n[1] = 2, o.n[2] = 1, o.mat = im, o.part = ip, o.variant = -1;
     int first = 0, *nodes = NULL, nn = 0;
     bl_mesh_block(m, &o, &first, &nodes, &nn);
     for (int i = 0; i < nn; i++)
@@ -159,6 +161,18 @@ static void test_assembly(bl_ctx *ctx)
     printf("%s\n", bl_ctx_message(ctx));
     m->el[sp].c = 1e3;
     ASSERT_EQ_INT(assemble(ctx, m), 0);
+    /* resource limit: the factorization's memory is estimated after the ordering and
+     * refused beyond the budget, naming what to change; within it the solve runs */
+    bl_mem_budget_set(2e3);
+    bl_ctx_clear(ctx);
+    ASSERT_EQ_INT(bl_static_solve(ctx, m, &r), BL_ENOMEM);
+    ASSERT_TRUE(r == NULL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "static: the factorization of K");
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "memory = ");
+    printf("budget: %s\n", bl_ctx_message(ctx));
+    bl_mem_budget_set(0);
+    ASSERT_EQ_INT(bl_static_solve(ctx, m, &r), 0);
+    bl_static_result_free(ctx, &r);
     bl_model_free(&m);
 }
 
