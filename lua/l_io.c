@@ -33,9 +33,12 @@ static void add_catalogue(lua_State *L, int model, int tidx, const char *method,
                    luaL_typename(L, tidx));
     lua_pushnil(L);
     while (lua_next(L, tidx)) {
-        if (lua_type(L, -2) != LUA_TSTRING || !lua_istable(L, -1))
-            luaL_error(L, "%s: %s must map names to tables, found %s = %s", fn, what,
-                       luaL_typename(L, -2), luaL_typename(L, -1));
+        if (lua_type(L, -2) != LUA_TSTRING)
+            luaL_error(L, "%s: field '%s' must map names to tables, found a %s key", fn, what,
+                       luaL_typename(L, -2));
+        if (!lua_istable(L, -1))
+            luaL_error(L, "%s: field '%s': %s = must be a table of parameters, got %s", fn, what,
+                       lua_tostring(L, -2), luaL_typename(L, -1));
         const char *name = lua_tostring(L, -2);
         int val = lua_gettop(L);
         lua_getfield(L, model, method);          /* the method */

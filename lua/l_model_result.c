@@ -266,6 +266,7 @@ int bl_lua_model_export(lua_State *L)
         binary = bl_lua_optboolean_field(L, 3, fn, "binary", 0);
         lua_getfield(L, 3, "result");
         if (!lua_isnil(L, -1)) {
+            bl_lua_checkudata_field(L, -1, fn, "result", RES_T);
             bl_static_result *r = checkres(L, lua_gettop(L));
             if (r->nnodes != m->nnodes) luaL_error(L, "%s: result of another model", fn);
             f[nf++] = (bl_io_field){"displacement", 3, 0, pick3(L, r->u, m->nnodes, 0)};
