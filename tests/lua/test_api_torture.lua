@@ -55,6 +55,8 @@ local function flush_reports()
   end
 end
 
+local OPTS0 = ballast.options()
+
 -- ---- objects ------------------------------------------------------------------------------
 local function beam_model(n)
   local m = ballast.model()
@@ -336,7 +338,11 @@ local function a(...) return pack(...) end
 local ENTRIES = {
   -- ballast.*
   { "ballast.checkopts", args = { { a = 1 }, { "a", "b" }, "f" }, names = { "f: " } },
-  { "ballast.options", args = { { quiet = true } }, after = function() ballast.options{ quiet = true } end },
+  { "ballast.options", args = { { quiet = true, progress = "line", verbose = false, memory = "4G" } },
+    after = function()   -- the storm set these (memory = 1e-320 ...): back to the start
+      ballast.options{ quiet = OPTS0.quiet, progress = OPTS0.progress, verbose = OPTS0.verbose,
+                       memory = OPTS0.memory > 0 and OPTS0.memory or false }
+    end },
   { "ballast.clock" },
   { "ballast.memory" },
   { "ballast.stats" },
@@ -754,6 +760,9 @@ do
   local wr = c.wheel_rail(wheel_rail_args())
   T.eq(wr.status, "contact", "pristine contact: still in contact (" .. tostring(wr.status) .. ")")
   T.eq(wr.contacts[1] and wr.contacts[1].N, N_before, "pristine contact: normal force unchanged")
+  local o = ballast.options()
+  T.eq(o.memory, OPTS0.memory, "ballast.options memory budget restored after its storm")
+  T.eq(o.quiet, OPTS0.quiet, "ballast.options quiet restored")
   -- the victims still work
   T.check(V:count("beam") >= 4, "victim model still answers")
   local vm = beam_model()
