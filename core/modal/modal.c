@@ -778,6 +778,12 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
             return st;
         }
     }
+    if (w->n <= BL_MODAL_DENSE_MAX) w->est_cols = 3 * w->n;
+    else {   /* the Lanczos basis and its blocks, the sorted pairs and the modes' copy */
+        int b = 0, mmax = 0;
+        lz_sizes(o, count + 9, w->n, &b, &mmax);
+        w->est_cols = mmax + 9 * b + 2 * (count + 1) + o->nenrich;
+    }
     if ((st = bl_modal_work_factor(w, K, M, o->progress_out)) != 0) return st;
     if ((st = modal_compute(w, o, count, &nfound, &lam, &X, &nret, &q)) == 0)
         st = modal_finish(w, o, K, M, lam, X, nfound, nret, &q, out);
@@ -814,8 +820,14 @@ int bl_modal_solve(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, cholmod_s
     bl_modal_work_init(&w, ctx, cc, (int)K->nrow, o->shift_set ? o->shift : 0.0, stats);
     w.K = K;
     w.M = M;
+    /* CHOLMOD's Common workspace (Flag/Head/Iwork) can be left inconsistent by a failed or
+     * "recovered" allocation inside an earlier call on the same cholmod_common; a solve
+     * then never converged (failure injection, tests/c/test_fault_inject.c).  Start each
+     * solve with it dropped: it is reallocated on demand, O(n), negligible here. */
+    cholmod_free_work(cc);
     st = modal_solve_body(&w, K, M, o, out);
     bl_modal_work_free(&w);
+    if (st) cholmod_free_work(cc);
     stats->t_total = bl_time_now() - t0;
     bl_ctx_stat_get(ctx, "modal.sturm_min_pivot", &stats->sturm_min_pivot);
     modal_stats_publish(ctx, stats);

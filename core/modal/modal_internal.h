@@ -28,6 +28,7 @@ typedef struct bl_modal_work {
     uint64_t rng;            /* xorshift64* state: reproducible start blocks */
     double range_s;          /* range mode: (2 pi fmax)^2 and the number of eigenvalues */
     int range_n;             /*   below it by inertia (-1: not a range solve) */
+    int est_cols;            /* dense n-vectors the solve will hold (memory estimate) */
     bl_modal_stats *stats;   /* borrowed, accumulates timings */
 } bl_modal_work;
 
@@ -41,6 +42,9 @@ int bl_modal_work_block(bl_modal_work *w, int k);
  * DOF when it is not (numerically) positive definite. */
 int bl_modal_work_factor(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M, FILE *pout);
 
+/* BL_ENOMEM with the figures and what to change when nnz(L) = lnz plus est_cols dense
+ * n-vectors exceed the memory limit (modal_work.c). */
+int bl_modal_memory_check(bl_modal_work *w, double lnz);
 /* New sparse K - s M (stype of K); NULL on failure (cc->status tells). Caller frees. */
 cholmod_sparse *bl_modal_shifted(cholmod_common *cc, cholmod_sparse *K, cholmod_sparse *M,
                                  double s);

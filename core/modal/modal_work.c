@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "assembly.h"
+#include "membudget.h"
 #include "progress.h"
 #include "spmm.h"
 
@@ -63,6 +65,10 @@ cholmod_sparse *bl_modal_shifted(cholmod_common *cc, cholmod_sparse *K, cholmod_
     double a[2] = {1.0, 0.0}, b[2] = {-s, 0.0};
     cholmod_sparse *A = cholmod_add(K, Mc, a, b, 1, 1, cc);
     if (Mc != M) cholmod_free_sparse(&Mc, cc);
+    /* a failed allocation inside cholmod_add (its final shrinking reallocation) can leave a
+     * matrix with status OUT_OF_MEMORY: never use it (failure injection found the solve
+     * then running on to "no convergence") */
+    if (A && cc->status < CHOLMOD_OK) cholmod_free_sparse(&A, cc);
     return A;
 }
 
@@ -93,8 +99,8 @@ int bl_modal_work_factor(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
     double t0 = bl_time_now();
     cholmod_sparse *A = bl_modal_shifted(cc, K, M, w->sigma);
     if (!A)
-        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: forming K - sigma M failed (CHOLMOD "
-                            "status %d)", cc->status);
+        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: forming K - sigma M failed: %s",
+                            bl_cholmod_why(cc));
     int sn = cc->supernodal, fll = cc->final_ll, quick = cc->quick_return_if_not_posdef;
     int prt = cc->print;
     cc->print = 0;   /* our message replaces CHOLMOD's "not positive definite" warning */
@@ -104,7 +110,8 @@ int bl_modal_work_factor(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
     bl_progress_begin(&pr, w->ctx, pout, "modal: factorize K - sigma M", 0, "");
     w->L = cholmod_analyze(A, cc);
     double ta = bl_time_now();
-    if (w->L) cholmod_factorize(A, w->L, cc);
+    int mst = w->L && cc->status >= CHOLMOD_OK ? bl_modal_memory_check(w, cc->lnz) : BL_OK;
+    if (w->L && !mst) cholmod_factorize(A, w->L, cc);
     if (getenv("BL_MODAL_TRACE"))
         fprintf(stderr, "CHOLMOD analyze %.2f s (ordering %d, %d methods tried) factorize %.2f s\n",
                 ta - t0, w->L ? w->L->ordering : -1, cc->nmethods, bl_time_now() - ta);
@@ -115,14 +122,39 @@ int bl_modal_work_factor(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
     cc->print = prt;
     cholmod_free_sparse(&A, cc);
     w->stats->t_factor += bl_time_now() - t0;
+    if (mst) return mst;
     if (!w->L || cc->status < CHOLMOD_OK)
-        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: CHOLMOD factorization failed (status "
-                            "%d, out of memory?)", cc->status);
+        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: factorization of K - sigma M failed: "
+                            "%s", bl_cholmod_why(cc));
     w->stats->nnz_L = cc->lnz;
     if (w->L->minor < w->L->n) return factor_singular(w, w->L->minor, 0);
     double rc = cholmod_rcond(w->L, cc);
     if (!(rc > 1e-15)) return factor_singular(w, w->L->n, rc);
     return bl_ctx_check_interrupt(w->ctx, "the factorization of K - sigma M");
+}
+
+/* Memory a solve will take, checked once the factor's size is known (after the symbolic
+ * analysis, before the numeric factorization): the factor (nnz(L) values + about a quarter
+ * more for its supernodal indices) plus w->est_cols dense columns of n (the Lanczos basis,
+ * its scratch blocks and the returned pairs: set by the caller).  The limit is the memory
+ * budget (membudget.h) when the user set one, else all the available memory (a solve cannot
+ * stream: half of it, the default budget for results, would refuse solves that fit). */
+int bl_modal_memory_check(bl_modal_work *w, double lnz)
+{
+    const char *src = NULL;
+    double budget = bl_mem_budget(&src), need = 1.25 * 8 * lnz + 8.0 * w->n * w->est_cols;
+    int dflt = src && !strncmp(src, "half", 4);
+    if (dflt) budget *= 2;
+    if (need <= budget) return BL_OK;
+    char a[32], b[32], c[32];
+    bl_mem_format(need, a, sizeof a);
+    bl_mem_format(1.25 * 8 * lnz, b, sizeof b);
+    bl_mem_format(budget, c, sizeof c);
+    return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: the solve needs about %s (factor %s + %d "
+                        "vectors of %d DOF) but %s %s: ask fewer modes (count, or a narrower "
+                        "range), use a coarser mesh, or raise the limit (ballast.options{ "
+                        "memory = } or BALLAST_MEMORY)", a, b, w->est_cols, w->n,
+                        dflt ? "the machine has" : "the memory budget is", c);
 }
 
 static void dwrap(cholmod_dense *d, double *x, size_t nrow, size_t ncol)
@@ -156,8 +188,8 @@ int bl_modal_mmul(bl_modal_work *w, cholmod_sparse *A, const double *X, double *
         dwrap(&xd, (double *)X, (size_t)w->n, (size_t)k);
         dwrap(&yd, Y, (size_t)w->n, (size_t)k);
         if (!cholmod_sdmult(A, 0, one, zero, &xd, &yd, w->cc))
-            return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: sparse product failed (CHOLMOD "
-                                "status %d)", w->cc->status);
+            return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: sparse product failed: %s",
+                                bl_cholmod_why(w->cc));
     }
     w->stats->t_mmul += bl_time_now() - t0;
     w->stats->nmmul_cols += k;
@@ -169,9 +201,22 @@ int bl_modal_solve_rhs(bl_modal_work *w, const double *B, double *Y, int k)
     cholmod_dense bd;
     double t0 = bl_time_now();   /* (the M product before it is timed in t_mmul) */
     dwrap(&bd, (double *)B, (size_t)w->n, (size_t)k);
+    /* the workspaces are allocated here, checked: CHOLMOD 3.0 crashes when cholmod_solve2
+     * itself fails to allocate Y (found by failure injection, tests/c/test_fault_inject.c) */
+    size_t n = (size_t)w->n, ne = (size_t)k * (w->L->maxesize > 0 ? w->L->maxesize : 1);
+    cholmod_dense **ws[3] = {&w->X, &w->Y, &w->E};
+    size_t nr[3] = {n, n, ne}, nc[3] = {(size_t)k, (size_t)k, 1};
+    for (int i = 0; i < 3; i++)
+        if (!*ws[i] || (*ws[i])->nrow != nr[i] || (*ws[i])->ncol != nc[i]) {
+            if (*ws[i]) cholmod_free_dense(ws[i], w->cc);
+            *ws[i] = cholmod_allocate_dense(nr[i], nc[i], nr[i], CHOLMOD_REAL, w->cc);
+            if (!*ws[i])
+                return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: block solve workspace (%zu x "
+                                    "%zu): %s", nr[i], nc[i], bl_cholmod_why(w->cc));
+        }
     if (!cholmod_solve2(CHOLMOD_A, w->L, &bd, NULL, &w->X, NULL, &w->Y, &w->E, w->cc))
-        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: cholmod_solve2 failed (status %d)",
-                            w->cc->status);
+        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: block solve failed: %s",
+                            bl_cholmod_why(w->cc));
     memcpy(Y, w->X->x, sizeof(double) * (size_t)w->n * k);
     w->stats->t_solve += bl_time_now() - t0;
     w->stats->nsolve_cols += k;

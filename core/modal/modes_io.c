@@ -90,7 +90,7 @@ int bl_modes_save(const bl_modes *m, const char *path)
     if (!host_little_endian())
         return bl_ctx_error(m->ctx, BL_EUNSUP, "modes save: big-endian hosts are not supported");
     bl_out *o = bl_out_open(m->ctx, path);
-    if (!o) return BL_EIO;
+    if (!o) return m->ctx->status < 0 ? m->ctx->status : BL_EIO;   /* ENOMEM or EIO, named */
     wstate w = {bl_out_file(o), BL_FNV_OFFSET, 0};
     modes_write_body(&w, m);
     uint64_t h = w.h;

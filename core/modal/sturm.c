@@ -51,12 +51,12 @@ static int sturm_mumps(bl_ctx *ctx, const cholmod_sparse *A, double s, const int
     for (int j = 0; j < n; j++)
         for (int p = Ap[j]; p < Ap[j + 1]; p++)
             nz += (A->stype > 0 ? Ai[p] <= j : Ai[p] >= j);
-    int *irn = malloc(sizeof(int) * (size_t)(nz + 1));
-    int *jcn = malloc(sizeof(int) * (size_t)(nz + 1));
-    double *a = malloc(sizeof(double) * (size_t)(nz + 1));
-    int *pin = perm ? malloc(sizeof(int) * (size_t)n) : NULL;
+    int *irn = bl_malloc(ctx, sizeof(int) * (size_t)(nz + 1));
+    int *jcn = irn ? bl_malloc(ctx, sizeof(int) * (size_t)(nz + 1)) : NULL;
+    double *a = jcn ? bl_malloc(ctx, sizeof(double) * (size_t)(nz + 1)) : NULL;
+    int *pin = a && perm ? bl_malloc(ctx, sizeof(int) * (size_t)n) : NULL;
     if (!irn || !jcn || !a || (perm && !pin)) {
-        free(irn), free(jcn), free(a), free(pin);
+        bl_free(ctx, irn), bl_free(ctx, jcn), bl_free(ctx, a), bl_free(ctx, pin);
         return bl_ctx_error(ctx, BL_ENOMEM, "Sturm check: out of memory (%d entries)", nz);
     }
     int k = 0;
@@ -100,7 +100,7 @@ static int sturm_mumps(bl_ctx *ctx, const cholmod_sparse *A, double s, const int
     int info1 = id.infog[0], info2 = id.infog[1], neg = id.infog[11];
     id.job = -2;
     dmumps_c(&id);
-    free(irn), free(jcn), free(a), free(pin);
+    bl_free(ctx, irn), bl_free(ctx, jcn), bl_free(ctx, a), bl_free(ctx, pin);
     if (info1 < 0)
         return bl_ctx_error(ctx, info1 == -9 || info1 == -13 ? BL_ENOMEM : BL_ESINGULAR,
                             "Sturm check: MUMPS LDL^T of K - s M at s = %.10g failed "

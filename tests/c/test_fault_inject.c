@@ -14,6 +14,7 @@
  * each: so the loop does not stop at an operation that fails for another reason).
  * Prints the number of injected failures per operation (docs/robustness.md).
  */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,22 +30,21 @@
 #include "mesher.h"
 #include "modal.h"
 #include "modes.h"
+#include "field.h"
+#include "modes_rows.h"
+#include "recovery.h"
 #include "run.h"
+#include "sim_direct.h"
 #include "static.h"
 #include "test_wheeltrack_track.h"
 #include "wheeltrack_sim.h"
 
 typedef int (*op_fn)(bl_ctx *ctx, void *env);
 
-/* PENDING (core/modal belongs to the lead; /work/coord/requests.md "inj -> lead"): the modal
- * solve crashes inside CHOLMOD when cholmod_solve2's workspace allocation fails
- * (modal_work.c: w->Y / w->E not allocated before the first cholmod_solve2; core/fe's
- * bl_cholmod_solve shows the workaround).  Set to NULL once fixed. */
-#define MODAL_PENDING "modal_work.c: cholmod_solve2 workspaces allocated first"
-/* PENDING too: bl_modes_save returns BL_EIO when bl_out_open fails with BL_ENOMEM
- * (core/modal/modes_io.c: `if (!o) return BL_EIO;`). */
-#define MODES_IO_PENDING "modes_io.c: bl_out_open's BL_ENOMEM returned as BL_EIO"
-
+/* A case whose fix is pending elsewhere is marked with the reason (the field known_crash of
+ * the case table): its crash or bad runs are reported, not counted.  The modal cases were
+ * marked until the lead fixed core/modal (cholmod_solve2 workspaces allocated first, the
+ * failures propagated, BL_ENOMEM kept by bl_modes_save); none is marked now. */
 
 static long total_faults;
 
@@ -57,8 +57,26 @@ static void inject_loop(const char *name, bl_ctx *ctx, op_fn op, void *env,
     int verbose = getenv("FI_VERBOSE") != NULL;   /* debugging aids: FI_VERBOSE=1 prints N, */
     long only = getenv("FI_ONLY") ? atol(getenv("FI_ONLY")) : 0;  /* FI_ONLY=N runs N alone */
     if (only > 0) n = only;
+    if (only < 0) {   /* FI_ONLY=-1: the operation once, nothing armed */
+        int st = op(ctx, env);
+        printf("%s unarmed: %s %s\n", name, bl_status_name(st), bl_ctx_message(ctx));
+        return;
+    }
+    /* the allocation points of one run, counted with a countdown that never fires; above
+     * FI_MAX (default 400) failure points are sampled with an even stride (N = 1, 1 + s, ...)
+     * to keep the test fast; FI_ALL=1 tries every one (the long run, docs/robustness.md) */
+    bl_ctx_clear(ctx);
+    bl_ctx_fail_alloc_after(ctx, LONG_MAX);
+    int st0 = op(ctx, env);
+    long total = LONG_MAX - ctx->fault_countdown;
+    bl_ctx_fail_alloc_after(ctx, 0);
+    if (st0 != BL_OK)
+        BL_TEST_FAIL_("%s without a fault: %s %s", name, bl_status_name(st0), bl_ctx_message(ctx));
+    long maxrun = getenv("FI_MAX") ? atol(getenv("FI_MAX")) : 400, stride = 1;
+    if (!getenv("FI_ALL") && only == 0 && maxrun > 0 && total > maxrun)
+        stride = (total + maxrun - 1) / maxrun;
     char sample[160] = "";
-    for (;; n++) {
+    for (;; n += stride) {
         bl_ctx_clear(ctx);
         size_t before = ctx->alloc_current;
         bl_ctx_fail_alloc_after(ctx, n);
@@ -103,8 +121,9 @@ static void inject_loop(const char *name, bl_ctx *ctx, op_fn op, void *env,
             break;
         }
     }
-    printf("%-28s %5ld injected failures (%ld recovered by CHOLMOD), %ld bad   e.g. \"%s\"\n",
-           name, fails, recovered, bad, sample);
+    printf("%-28s %5ld injected failures (of %ld allocation points%s; %ld recovered by "
+           "CHOLMOD), %ld bad   e.g. \"%s\"\n", name, fails, total,
+           stride > 1 ? ", sampled" : "", recovered, bad, sample);
     fflush(stdout);
     out[0] = fails, out[1] = bad + bl_test_fail_;
 }
@@ -270,7 +289,8 @@ typedef struct {
     bl_model *m;
     bl_assembly *a;
     int count, nenrich, enrich[4];
-    double f1;               /* expected first frequency [Hz] (Euler-Bernoulli, 3.516) */
+    double f1;               /* expected first frequency [Hz] (Euler-Bernoulli, 3.516; the
+                                Timoshenko beam is within 1e-3 at L/h = 67) */
 } beam_env;
 
 static int beam_env_build(bl_ctx *ctx, beam_env *b, int nel, int count)
@@ -281,8 +301,7 @@ static int beam_env_build(bl_ctx *ctx, beam_env *b, int nel, int count)
     snprintf(mat.name, sizeof mat.name, "steel");
     bl_section sec;
     memset(&sec, 0, sizeof sec);
-    bl_section_rectangle(0.05, 0.05, &sec);
-    sec.ky = sec.kz = 0;       /* Euler-Bernoulli */
+    bl_section_rectangle(0.05, 0.03, &sec);   /* distinct y and z bending */
     snprintf(sec.name, sizeof sec.name, "sq");
     int im = bl_model_add_material(b->m, &mat), is = bl_model_add_section(b->m, &sec);
     int ip = bl_model_add_part(b->m, "beam", BL_HEX_FULL), first, *nodes = NULL, nn = 0;
@@ -298,7 +317,7 @@ static int beam_env_build(bl_ctx *ctx, beam_env *b, int nel, int count)
     }
     bl_free(ctx, nodes);
     b->count = count;
-    double EI = mat.E * sec.Iyy, mu = mat.rho * sec.A;
+    double EI = mat.E * fmin(sec.Iyy, sec.Izz), mu = mat.rho * sec.A;
     b->f1 = 3.516 / (2 * M_PI * L * L) * sqrt(EI / mu);
     return st;
 }
@@ -318,7 +337,7 @@ static int op_modal(bl_ctx *ctx, void *env)
     o.enrich = b->enrich, o.nenrich = b->nenrich;
     bl_modes *md = NULL;
     int st = bl_modal_solve(ctx, &b->a->cc, b->a->K, b->a->M, &o, &md, NULL);
-    if (!st && fabs(md->freq[0] / b->f1 - 1) > 1e-3)
+    if (!st && fabs(md->freq[0] / b->f1 - 1) > 1e-2)   /* Timoshenko: shear ~1e-3 */
         st = bl_ctx_error(ctx, BL_EINVAL, "modal: f1 %g Hz, expected %g", md->freq[0], b->f1);
     bl_modes_free(&md);
     return st;
@@ -427,6 +446,126 @@ static int op_wheelset(bl_ctx *ctx, void *env)
     return st;
 }
 
+/* results: static solve, stress recovery, .vtu with the fields, .pvd, .inp export */
+typedef struct {
+    const bl_model *m;
+    char vtu[512], pvd[512], inp[512];
+} write_env;
+
+static int op_results(bl_ctx *ctx, void *env)
+{
+    write_env *e = env;
+    bl_static_result *r = NULL;
+    bl_recovery *rc = NULL;
+    int st = bl_static_solve(ctx, e->m, &r);
+    if (!st) st = bl_recovery_stress(ctx, e->m, r->u, 0, &rc);
+    if (!st) {
+        bl_io_field f[2] = {{"u", 6, 0, r->u}, {"von_mises", 1, 0, rc->vm_node}};
+        st = bl_io_write_vtu(e->m, e->vtu, f, 2, 1);
+    }
+    const char *files[1] = {"a.vtu"};
+    double times[1] = {0};
+    if (!st) st = bl_io_write_pvd(ctx, e->pvd, files, times, 1);
+    if (!st) st = bl_io_write_inp(e->m, e->inp);
+    bl_recovery_free(ctx, &rc);
+    bl_static_result_free(ctx, &r);
+    return st;
+}
+
+/* the field basis of a modal basis: displacements and stress shapes of a few frames */
+typedef struct {
+    const bl_model *m;
+    const bl_modes *md;
+} field_env;
+
+static int op_field(bl_ctx *ctx, void *env)
+{
+    field_env *e = env;
+    bl_field_basis *b = NULL;
+    bl_stress_shapes *ss = NULL;
+    int st = bl_field_basis_new(ctx, e->m, e->md, &b);
+    double Q[3 * 16], *U = NULL, *S = NULL;
+    for (int i = 0; i < 3 * 16; i++) Q[i] = 1e-3 * ((i * 7) % 5 - 2);
+    int nc = e->md->ncols < 16 ? e->md->ncols : 16, comp[2] = {BL_FC_SXX, BL_FC_SZZ};
+    if (!st && !(U = bl_malloc(ctx, sizeof(double) * 3 * 6 * (size_t)e->m->nnodes)))
+        st = BL_ENOMEM;
+    if (!st) st = bl_field_displacements(b, Q, nc == e->md->ncols ? 3 : 0, 6, U);
+    if (!st) st = bl_stress_shapes_new(b, 0, NULL, 0, comp, 2, &ss);
+    if (!st && !(S = bl_malloc(ctx, sizeof(double) * 3 * (size_t)ss->nsel * 2))) st = BL_ENOMEM;
+    if (!st) bl_stress_shapes_eval(ss, Q, 3, S);
+    bl_free(ctx, S);
+    bl_free(ctx, U);
+    bl_stress_shapes_free(ctx, &ss);
+    bl_field_basis_free(&b);
+    return st;
+}
+
+/* moving loads on a beam: the modal run (a mass and an oscillator, core/sim/sim_load.c) and
+ * the direct FE run (core/sim/sim_direct.c, CHOLMOD) */
+typedef struct {
+    beam_env *b;
+    const bl_modes *md;
+    int path[32], npath;
+} load_env;
+
+static void load_def(const load_env *e, bl_sim_load *l)
+{
+    memset(l, 0, sizeof *l);
+    l->npath = e->npath, l->path = e->path, l->x0 = 0.2, l->speed = 10;
+    l->force[2] = -1e3, l->mass = 5, l->osc_m = 10, l->osc_k = 1e5, l->osc_c = 50, l->g = 9.81;
+}
+
+static int op_sim_loads(bl_ctx *ctx, void *env)
+{
+    load_env *e = env;
+    bl_modes_rows *r = NULL;
+    bl_sim *s = NULL;
+    int st = bl_modes_rows_from_model(ctx, e->md, e->b->m, e->path, e->npath, 0, &r);
+    if (!st) st = bl_sim_new(ctx, r, &s);
+    bl_sim_load l;
+    load_def(e, &l);
+    if (!st) {
+        int k = bl_sim_add_load(s, &l);
+        if (k < 0) st = k;
+    }
+    if (!st) {
+        int k = bl_sim_add_probe(s, "tip", e->npath - 1);
+        if (k < 0) st = k;
+    }
+    bl_sim_opts so = {0};
+    so.quiet = 1, so.every = 1e-4;   /* dt: the recommended step */
+    if (!st) st = bl_sim_init(s, &so);
+    if (!st) st = bl_sim_run(s, 0.002);
+    char path[512];
+    snprintf(path, sizeof path, "%s/fault_inject_hist.csv", BL_TEST_TMP);
+    if (!st) st = bl_hist_write_csv(bl_sim_history(s), path);
+    bl_sim_free(&s);
+    return st;
+}
+
+static int op_direct(bl_ctx *ctx, void *env)
+{
+    load_env *e = env;
+    bl_direct *d = NULL;
+    int st = bl_direct_new(ctx, e->b->m, 1, &d);
+    bl_sim_load l;
+    load_def(e, &l);
+    l.osc_m = 0, l.mass = 0;   /* the direct run takes constant forces only */
+    if (!st) {
+        int k = bl_direct_add_load(d, &l);
+        if (k < 0) st = k;
+    }
+    if (!st) {
+        int k = bl_direct_add_probe(d, "tip", e->path[e->npath - 1]);
+        if (k < 0) st = k;
+    }
+    bl_sim_opts so = {0};
+    so.quiet = 1, so.dt = 1e-4, so.every = 1e-3;
+    if (!st) st = bl_direct_run(d, &so, 0.005);
+    bl_direct_free(&d);
+    return st;
+}
+
 /* ---------------------------------------------------------------- cases */
 
 static void case_mesher(bl_ctx *ctx)
@@ -491,7 +630,7 @@ static void case_modes_io(bl_ctx *ctx)
 static void case_modal_lanczos(bl_ctx *ctx)
 {
     beam_env b;
-    ASSERT_EQ_INT(beam_env_build(ctx, &b, 205, 4), 0);
+    ASSERT_EQ_INT(beam_env_build(ctx, &b, 240, 8), 0);
     ASSERT_TRUE(b.a->dof->neq > BL_MODAL_DENSE_MAX);
     inject("modal solve (Lanczos)", ctx, op_modal, &b, NULL);
     beam_env_free(&b);
@@ -525,10 +664,65 @@ static void case_wheelset(bl_ctx *ctx)
     bl_profile_free(&we.rp);
 }
 
+static void case_results(bl_ctx *ctx)
+{
+    bl_model *m = slab_model(ctx);
+    write_env w = {m, "", "", ""};
+    snprintf(w.vtu, sizeof w.vtu, "%s/fault_inject.vtu", BL_TEST_TMP);
+    snprintf(w.pvd, sizeof w.pvd, "%s/fault_inject.pvd", BL_TEST_TMP);
+    snprintf(w.inp, sizeof w.inp, "%s/fault_inject.inp", BL_TEST_TMP);
+    char tmp[600];
+    snprintf(tmp, sizeof tmp, "%s.tmp", w.vtu);
+    for (int e = 0; e < m->nel; e++) m->el[e].c = 0;   /* .inp: springs without dashpots */
+    inject("static + recovery + writers", ctx, op_results, &w, tmp);
+    remove(w.vtu), remove(w.pvd), remove(w.inp);
+    /* the field basis of the slab's modes */
+    bl_assembly *a = NULL;
+    bl_modes *md = NULL;
+    bl_modal_opts mo;
+    bl_modal_opts_default(&mo);
+    mo.count = 6;
+    mo.fingerprint = bl_modal_fingerprint(m);
+    int st = bl_assembly_new(ctx, m, &a);
+    if (!st) st = bl_assembly_build(a, BL_ASM_K | BL_ASM_M);
+    if (!st) st = bl_modal_solve(ctx, &a->cc, a->K, a->M, &mo, &md, NULL);
+    ASSERT_EQ_INT(st, 0);
+    field_env fe = {m, md};
+    if (!st) inject("field basis + stress shapes", ctx, op_field, &fe, NULL);
+    bl_modes_free(&md);
+    bl_assembly_free(&a);
+    bl_model_free(&m);
+}
+
+static void case_loads(bl_ctx *ctx)
+{
+    beam_env b;
+    ASSERT_EQ_INT(beam_env_build(ctx, &b, 20, 6), 0);
+    /* simply supported at the far end too (a bridge span), path = the beam nodes */
+    load_env le = {&b, NULL, {0}, 0};
+    for (int i = 0; i < b.m->nnodes && le.npath < 32; i++) le.path[le.npath++] = i;
+    bl_model_fix(b.m, le.path[le.npath - 1], 2u | 4u, NULL);
+    bl_assembly_free(&b.a);
+    int st = bl_assembly_new(ctx, b.m, &b.a);
+    if (!st) st = bl_assembly_build(b.a, BL_ASM_K | BL_ASM_M);
+    bl_modal_opts mo;
+    bl_modal_opts_default(&mo);
+    mo.count = 6;
+    mo.fingerprint = bl_modal_fingerprint(b.m);
+    bl_modes *md = NULL;
+    if (!st) st = bl_modal_solve(ctx, &b.a->cc, b.a->K, b.a->M, &mo, &md, NULL);
+    ASSERT_EQ_INT(st, 0);
+    le.md = md;
+    if (!st) inject("moving loads (modal run)", ctx, op_sim_loads, &le, NULL);
+    if (!st) inject("moving load (direct FE run)", ctx, op_direct, &le, NULL);
+    bl_modes_free(&md);
+    beam_env_free(&b);
+}
+
 typedef struct {
     const char *name;
     void (*run)(bl_ctx *ctx);
-    const char *known_crash;   /* a pending fix elsewhere (MODAL_PENDING): its crash or bad
+    const char *known_crash;   /* a pending fix elsewhere (see above): its crash or bad
                                   runs are reported, not counted as failures */
 } fi_case;
 
@@ -536,12 +730,14 @@ static const fi_case cases[] = {
     {"mesher", case_mesher, NULL},
     {"readers", case_readers, NULL},
     {"static", case_static, NULL},
-    {"modal_dense", case_modal_dense, MODAL_PENDING},
-    {"modes_io", case_modes_io, MODES_IO_PENDING},
-    {"modal_lanczos", case_modal_lanczos, MODAL_PENDING},
+    {"modal_dense", case_modal_dense, NULL},
+    {"modes_io", case_modes_io, NULL},
+    {"modal_lanczos", case_modal_lanczos, NULL},
     {"profiles", case_profiles, NULL},
     {"mbs", case_mbs, NULL},
     {"wheelset", case_wheelset, NULL},
+    {"results", case_results, NULL},
+    {"loads", case_loads, NULL},
 };
 enum { NCASES = sizeof cases / sizeof cases[0] };
 

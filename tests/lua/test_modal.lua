@@ -151,4 +151,15 @@ free:beam{ from = {0, 0, 0}, to = {L, 0, 0}, n = 20, section = "sq", material = 
 T.raises(function() free:modal{ count = 3 } end, "negative shift", "unconstrained")
 local rigid = free:modal{ count = 8, shift = -100 }
 T.check(rigid.frequencies[6] < 1e-3 and rigid.frequencies[7] > 1, "6 rigid-body modes")
+do   -- resource limit: the solve's memory is estimated before the factorization and refused
+  -- beyond the budget, with the figures and the parameters to change; nothing is left behind
+  ballast.options{ memory = 1e4 }
+  local ok, err = pcall(m.modal, m, { count = 6 })
+  ballast.options{ memory = false }
+  T.check(not ok and err:find("the solve needs about", 1, true) and err:find("count", 1, true)
+          and err:find("BALLAST_MEMORY", 1, true), "modal refused beyond the memory budget: " .. tostring(err))
+  local again = m:modal{ count = 6 }
+  T.near(again.frequencies[1], modes.frequencies[1], 1e-12, "same modes after the refusal")
+end
+
 T.done()
