@@ -145,6 +145,15 @@ static int path_init(bl_sim *s, sim_load *L, const int *path, int npath, const c
     return 0;
 }
 
+/* A load that failed after its path was set up is not counted (nl): free its arrays here
+ * (found by test_fault_inject). */
+static int load_abort(bl_sim *s, sim_load *L, int st)
+{
+    bl_free(s->ctx, L->path), bl_free(s->ctx, L->scum);
+    L->path = NULL, L->scum = NULL;
+    return st;
+}
+
 int bl_sim_add_load(bl_sim *s, const bl_sim_load *l)
 {
     bl_ctx *c = s->ctx;
@@ -175,7 +184,7 @@ int bl_sim_add_load(bl_sim *s, const bl_sim_load *l)
         for (int i = 0; i < 9; i += 4) J[i] = 1e-2 * l->mass;
         snprintf(nm, sizeof nm, "load %d mass", k);
         int b = bl_mbs_add_rigid(s->mbs, nm, l->mass, J, R, NULL, NULL, NULL);
-        if (b < 0) return b;
+        if (b < 0) return load_abort(s, L, b);
         L->bu = b;
         bl_marker_set(&L->mu, b, NULL, NULL, -1);
     }
@@ -183,7 +192,7 @@ int bl_sim_add_load(bl_sim *s, const bl_sim_load *l)
         for (int i = 0; i < 9; i += 4) J[i] = 1e-2 * l->osc_m;
         snprintf(nm, sizeof nm, "load %d oscillator", k);
         int b = bl_mbs_add_rigid(s->mbs, nm, l->osc_m, J, R, NULL, NULL, NULL);
-        if (b < 0) return b;
+        if (b < 0) return load_abort(s, L, b);
         L->bs = b;
         bl_marker_set(&L->ms, b, NULL, NULL, -1);
     }

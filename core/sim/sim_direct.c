@@ -10,6 +10,7 @@
  */
 #include "sim_direct.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -82,6 +83,15 @@ void bl_direct_free(bl_direct **pd)
 double bl_direct_time(const bl_direct *d) { return d->t; }
 const bl_hist *bl_direct_history(const bl_direct *d) { return d->hist; }
 
+/* A load refused after its arrays were allocated is not counted (nl): free them (found by
+ * test_fault_inject; the coincident-nodes error leaked them too). */
+static int direct_load_abort(bl_direct *d, sim_load *L, int st)
+{
+    bl_free(d->ctx, L->path), bl_free(d->ctx, L->scum);
+    L->path = NULL, L->scum = NULL;
+    return st;
+}
+
 int bl_direct_add_load(bl_direct *d, const bl_sim_load *l)
 {
     bl_ctx *c = d->ctx;
@@ -95,9 +105,13 @@ int bl_direct_add_load(bl_direct *d, const bl_sim_load *l)
     int need = d->ng + l->npath;
     if (bl_grow(c, (void **)&d->geo.x, &d->capg, need, 3 * sizeof(double), "load paths"))
         return BL_ENOMEM;
-    d->geo.node = bl_realloc(c, d->geo.node, (size_t)d->capg * sizeof(int));
-    d->geo.ndof = bl_realloc(c, d->geo.ndof, (size_t)d->capg);
-    if (!d->geo.node || !d->geo.ndof) return BL_ENOMEM;
+    /* (the old blocks stay owned when a realloc fails: p = realloc(p) lost them) */
+    int *gn = bl_realloc(c, d->geo.node, (size_t)d->capg * sizeof(int));
+    if (!gn) return BL_ENOMEM;
+    d->geo.node = gn;
+    unsigned char *gd = bl_realloc(c, d->geo.ndof, (size_t)d->capg);
+    if (!gd) return BL_ENOMEM;
+    d->geo.ndof = gd;
     bl_sim_load cp = *l;
     int *slots = bl_malloc(c, (size_t)l->npath * sizeof(int));
     if (!slots) return BL_ENOMEM;
@@ -124,14 +138,15 @@ int bl_direct_add_load(bl_direct *d, const bl_sim_load *l)
     memset(L, 0, sizeof *L);
     L->p = cp, L->npath = l->npath, L->path = slots;
     L->scum = bl_malloc(c, (size_t)l->npath * sizeof(double));
-    if (!L->scum) return BL_ENOMEM;
+    if (!L->scum) return direct_load_abort(d, L, BL_ENOMEM);
     L->scum[0] = 0;
     for (int i = 1; i < l->npath; i++) {
         const double *a = d->geo.x + 3 * slots[i - 1], *b = d->geo.x + 3 * slots[i];
         L->scum[i] = L->scum[i - 1] + sqrt((b[0] - a[0]) * (b[0] - a[0]) + (b[1] - a[1]) * (b[1] - a[1]) +
                                            (b[2] - a[2]) * (b[2] - a[2]));
         if (!(L->scum[i] > L->scum[i - 1]))
-            return bl_ctx_error(c, BL_EINVAL, "loads[%d].path[%d] and [%d] coincide", k, i, i + 1);
+            return direct_load_abort(d, L, bl_ctx_error(c, BL_EINVAL, "loads[%d].path[%d] and "
+                                                        "[%d] coincide", k, i, i + 1));
     }
     L->len = L->scum[l->npath - 1];
     return d->nl++;
@@ -238,6 +253,16 @@ static int record(bl_direct *d)
     return 0;
 }
 
+/* A CHOLMOD failure in words: out of memory is BL_ENOMEM (found by test_fault_inject: it was
+ * reported as a singular matrix or a divergence), the rest `st` with `what`. */
+static int cm_fail(bl_direct *d, int st, const char *what)
+{
+    const cholmod_common *cc = &d->a->cc;
+    if (cc->status == CHOLMOD_OUT_OF_MEMORY || cc->status == CHOLMOD_TOO_LARGE)
+        return bl_ctx_error(d->ctx, BL_ENOMEM, "direct run: out of memory in %s", what);
+    return bl_ctx_error(d->ctx, st, "direct run: %s failed (%s)", what, bl_cholmod_why(cc));
+}
+
 /* factor K + a0 M + a1 C for step h */
 static int factor(bl_direct *d, double h)
 {
@@ -249,11 +274,12 @@ static int factor(bl_direct *d, double h)
         cholmod_free_sparse(&A, cc);
         A = B;
     }
-    if (!A) return bl_ctx_error(d->ctx, BL_ENOMEM, "direct run: K_eff");
+    if (!A) return cm_fail(d, BL_ENOMEM, "forming K + 4/dt^2 M");
     cholmod_free_factor(&d->L, cc);
     d->L = cholmod_analyze(A, cc);
     int ok = d->L && cholmod_factorize(A, d->L, cc) && cc->status == CHOLMOD_OK;
     cholmod_free_sparse(&A, cc);
+    if (!ok && cc->status < CHOLMOD_OK) return cm_fail(d, BL_ENOMEM, "the factorization");
     if (!ok) return bl_ctx_error(d->ctx, BL_ESINGULAR, "direct run: K + 4/dt^2 M is not positive "
                                  "definite (CHOLMOD status %d)", cc->status);
     d->hfac = h;
@@ -267,12 +293,14 @@ static int start(bl_direct *d)
     size_t n = (size_t)d->n;
     cholmod_dense **v[] = { &d->u, &d->v, &d->acc, &d->rhs, &d->w };
     for (int i = 0; i < 5; i++)
-        if (!(*v[i] = cholmod_zeros(n, 1, CHOLMOD_REAL, cc))) return BL_ENOMEM;
+        if (!(*v[i] = cholmod_zeros(n, 1, CHOLMOD_REAL, cc)))
+            return cm_fail(d, BL_ENOMEM, "the state vectors");
     force_at(d, 0, d->rhs->x);
     cholmod_factor *L = cholmod_analyze(d->a->K, cc);
     int ok = L && cholmod_factorize(d->a->K, L, cc) && cc->status == CHOLMOD_OK;
     if (ok) ok = cholmod_solve2(CHOLMOD_A, L, d->rhs, NULL, &d->X, NULL, &d->Y, &d->E, cc);
     cholmod_free_factor(&L, cc);
+    if (!ok && cc->status < CHOLMOD_OK) return cm_fail(d, BL_ENOMEM, "the static start");
     if (!ok) return bl_ctx_error(d->ctx, BL_ESINGULAR, "direct run: static start failed "
                                  "(K singular: is the model supported?)");
     memcpy(d->u->x, d->X->x, n * sizeof(double));
@@ -296,8 +324,11 @@ static int step(bl_direct *d, double h)
         for (int i = 0; i < n; i++) w[i] = a1 * u[i] + v[i];
         cholmod_sdmult(d->a->C, 0, one, one, d->w, d->rhs, cc);
     }
-    if (!cholmod_solve2(CHOLMOD_A, d->L, d->rhs, NULL, &d->X, NULL, &d->Y, &d->E, cc))
-        return bl_ctx_error(d->ctx, BL_EDIVERGE, "direct run: solve failed at t = %g s", d->t);
+    if (!cholmod_solve2(CHOLMOD_A, d->L, d->rhs, NULL, &d->X, NULL, &d->Y, &d->E, cc)) {
+        char what[64];
+        snprintf(what, sizeof what, "the solve at t = %g s", d->t);
+        return cm_fail(d, BL_EDIVERGE, what);
+    }
     const double *x = d->X->x;
     for (int i = 0; i < n; i++) {
         double an = a0 * (x[i] - u[i]) - a2 * v[i] - a[i];
@@ -316,7 +347,14 @@ int bl_direct_run(bl_direct *d, const bl_sim_opts *o, double t_end)
     if (!st && d->hfac != o->dt) st = factor(d, o->dt);
     if (st) return st;
     int every = o->every > 0 ? (int)fmax(1, floor(o->every / o->dt + 0.5)) : 1;
-    long n = (long)floor((t_end - d->t) / o->dt + 0.5);
+    if (!isfinite(t_end))
+        return bl_ctx_error(d->ctx, BL_EINVAL, "direct run: t_end = %g s must be finite", t_end);
+    double nd = floor((t_end - d->t) / o->dt + 0.5);
+    if (nd > (double)INT_MAX)   /* as bl_sim_run: refused, not a double -> long overflow */
+        return bl_ctx_error(d->ctx, BL_EINVAL, "direct run: %.3g s in steps of dt = %.3g s are "
+                            "%.3g steps, more than %d in one run", t_end - d->t, o->dt, nd,
+                            INT_MAX);
+    long n = nd > 0 ? (long)nd : 0;
     bl_progress p;
     int quiet = d->ctx->quiet;
     if (o->quiet) d->ctx->quiet = 1;
