@@ -172,9 +172,12 @@ static void dwrap(cholmod_dense *d, double *x, size_t nrow, size_t ncol)
 int bl_modal_mmul(bl_modal_work *w, cholmod_sparse *A, const double *X, double *Y, int k)
 {
     double t0 = bl_time_now();
-    if (A->stype != 0 && A->itype == CHOLMOD_INT && A->xtype == CHOLMOD_REAL &&
-        A->dtype == CHOLMOD_DOUBLE && A->packed && (int)A->nrow == w->n) {
-        size_t need = bl_spmm_work_size(w->n, k);   /* threaded kernel (spmm.h) */
+    /* several threads: the threaded kernel (spmm.h); one thread: cholmod_sdmult, which is
+     * faster single-threaded (it needs no row-major copies; docs/theory/modal.md §9) */
+    if (k > 1 && bl_spmm_threads() > 1 && A->stype != 0 && A->itype == CHOLMOD_INT &&
+        A->xtype == CHOLMOD_REAL && A->dtype == CHOLMOD_DOUBLE && A->packed &&
+        (int)A->nrow == w->n) {
+        size_t need = bl_spmm_work_size(w->n, k);
         if (need > w->swn) {
             double *s = bl_realloc(w->ctx, w->sw, sizeof(double) * need);
             if (!s) return BL_ENOMEM;
