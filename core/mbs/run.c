@@ -4,9 +4,11 @@
  */
 #include "run.h"
 
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
+#include "membudget.h"
 #include "progress.h"
 
 const char *const bl_mbs_hist_top_cols[] = { "t", "kinetic", "potential", "energy",
@@ -77,6 +79,42 @@ static int hist_new(bl_mbs *s, const bl_mbs_run_opts *o, bl_mbs_hist **out)
     return 0;
 }
 
+/* Absurd runs are refused before they start: a non-finite span, more fixed steps or history
+ * rows than an int counts, a history beyond the memory budget (membudget.h).  With every = 0
+ * an adaptive integrator's row count is unknown beforehand: the rows then grow until the
+ * allocation fails (BL_ENOMEM, the rows so far kept). */
+static int check_size(bl_mbs *s, const bl_mbs_run_opts *o, double span)
+{
+    if (!isfinite(span))
+        return bl_ctx_error(s->ctx, BL_EINVAL, "run: t_end = %g s must be finite", o->t_end);
+    int fixed = s->oopts.method == BL_INT_ABM || s->oopts.method == BL_INT_RK4;
+    double h = s->oopts.h, steps = fixed && h > 0 ? span / h : 0;
+    if (steps > (double)INT_MAX)
+        return bl_ctx_error(s->ctx, BL_EINVAL, "run: %.3g s in steps of h = %.3g s are %.3g steps, "
+                            "more than %d in one run: shorten the run or run it in pieces",
+                            span, h, steps, INT_MAX);
+    double rows = o->every > 0 ? span / o->every : steps;
+    if (rows > (double)INT_MAX)
+        return bl_ctx_error(s->ctx, BL_EINVAL, "run: %.3g history rows (every = %g s over %.3g s) "
+                            "are more than %d: record less often (a larger every)", rows,
+                            o->every, span, INT_MAX);
+    double bytes = (rows + 2) * sizeof(double) *
+                   (BL_MBS_HIST_NTOP + BL_MBS_HIST_NBODY * (s->nb - 1) +
+                    BL_MBS_HIST_NPROBE * o->nprobe);
+    const char *src = NULL;
+    double budget = bl_mem_budget(&src);
+    if (bytes > budget) {
+        char need[32], have[32];
+        bl_mem_format(bytes, need, sizeof need);
+        bl_mem_format(budget, have, sizeof have);
+        return bl_ctx_error(s->ctx, BL_ENOMEM, "run: the history would take %s (%.3g rows), more "
+                            "than the memory budget %s (%s): record less often (every = a larger "
+                            "interval), shorten the run, or raise the budget", need, rows, have,
+                            src ? src : "");
+    }
+    return BL_OK;
+}
+
 int bl_mbs_run(bl_mbs *s, const bl_mbs_run_opts *o, bl_mbs_hist **out)
 {
     *out = NULL;
@@ -90,6 +128,7 @@ int bl_mbs_run(bl_mbs *s, const bl_mbs_run_opts *o, bl_mbs_hist **out)
         return bl_ctx_error(s->ctx, BL_EINVAL, "record interval %g s must be >= 0", every);
     if (o->nprobe < 0 || (o->nprobe > 0 && !o->probes))
         return bl_ctx_error(s->ctx, BL_EINVAL, "bad probe list (%d probes)", o->nprobe);
+    if ((st = check_size(s, o, tend - t0))) return st;
     if ((st = hist_new(s, o, out))) return st;
     bl_mbs_hist *h = *out;
     if ((st = record(s, h, o->probes))) return st;

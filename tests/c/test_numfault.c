@@ -213,6 +213,29 @@ static void test_mbs_diverge(bl_ctx *ctx)
         printf("divergence: %d rows kept, the last at t = %g s\n", h->nrow, tlast);
     }
     bl_mbs_hist_free(&h);
+    /* absurd runs refused before they start (the state stays) */
+    double t = s->t;
+    bl_mbs_run_opts big = {.t_end = 1e300};
+    ASSERT_EQ_INT(bl_mbs_run(s, &big, &h), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "steps");
+    printf("mbs: %s\n", bl_ctx_message(ctx));
+    big.t_end = INFINITY;
+    ASSERT_EQ_INT(bl_mbs_run(s, &big, &h), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "finite");
+    o.method = BL_INT_RK45, o.h = 1e-3;
+    ASSERT_EQ_INT(bl_mbs_set_integrator(s, &o), 0);
+    big.t_end = t + 1.0, big.every = 1e-320;
+    ASSERT_EQ_INT(bl_mbs_run(s, &big, &h), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "every");
+    printf("mbs: %s\n", bl_ctx_message(ctx));
+    bl_mem_budget_set(1e3);
+    big.every = 1e-3;
+    ASSERT_EQ_INT(bl_mbs_run(s, &big, &h), BL_ENOMEM);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "memory budget");
+    printf("mbs: %s\n", bl_ctx_message(ctx));
+    bl_mem_budget_set(0);
+    ASSERT_TRUE(s->t == t);
+    bl_mbs_hist_free(&h);
     bl_mbs_free(&s);
 }
 
