@@ -565,6 +565,16 @@ static lrail *check_rail(lua_State *L, int idx)
 {
     lrail *u = luaL_checkudata(L, idx, RAIL_T);
     if (!u->r) bl_lua_freed(L, idx, RAIL_T);
+    /* the rail evaluates its Profile (user value 1, kept from the collector): an explicit
+     * __gc of it would leave the rail reading freed memory */
+    lua_getiuservalue(L, idx, 1);
+    lprofile *p = luaL_testudata(L, -1, PROFILE_T);
+    if (p && !p->p) {
+        const char *msg = "its profile was freed (attempt to use a freed ballast.Profile)";
+        if (idx > 0) luaL_argerror(L, idx, msg);
+        luaL_error(L, "ballast.Rail: %s", msg);
+    }
+    lua_pop(L, 1);
     return u;
 }
 

@@ -27,12 +27,18 @@ lsys *bl_lua_mbs_checksys(lua_State *L)
 {
     lsys *u = luaL_checkudata(L, 1, SYS);
     if (!u->s) bl_lua_freed(L, 1, SYS);
+    /* a force callback calling back into its own System (sys:run, sys:rigid, ...) would
+     * re-enter or reallocate the core in the middle of a step */
+    if (u->busy) luaL_argerror(L, 1, "the system is running: its methods cannot be called from its own callbacks");
     return u;
 }
 
 static int sys_gc(lua_State *L)
 {
     lsys *u = luaL_checkudata(L, 1, SYS);
+    /* only an explicit __gc from a callback can come here while running (the System is on the
+     * stack of the running method, so the collector cannot) */
+    if (u->busy) return luaL_error(L, "ballast.System: cannot free a running system (from one of its own callbacks)");
     bl_mbs_free(&u->s);
     for (int i = 0; i < u->ncb; i++) {
         luaL_unref(L, LUA_REGISTRYINDEX, u->cb[i]->ref);

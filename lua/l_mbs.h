@@ -17,6 +17,7 @@ typedef struct lcb {
     lua_State *L;
     int ref;
     bl_ctx *ctx;
+    int *busy;                /* the owning System's busy count (lsys.busy) */
 } lcb;
 
 /* the ballast.System userdata */
@@ -26,6 +27,8 @@ typedef struct lsys {
     int ncb, capcb;
     int hist_ref;             /* registry ref of the last history table */
     bl_mbs_hist *hist;        /* core history of a run while it is translated (else NULL) */
+    int busy;                 /* > 0 while one of its Lua callbacks runs inside the core: the
+                                 System is mid-step, so its methods and __gc refuse */
 } lsys;
 
 /* l_mbs.c */

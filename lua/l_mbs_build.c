@@ -41,6 +41,7 @@ static lcb *new_cb(lua_State *L, lsys *u, int idx)
     c->ref = ref;
     c->L = L;
     c->ctx = ctx;
+    c->busy = &u->busy;
     u->cb[u->ncb++] = c;
     return c;
 }
@@ -51,7 +52,10 @@ static int call_cb(lcb *c, double t, double out[3], int nres)
     lua_State *L = c->L;
     lua_rawgeti(L, LUA_REGISTRYINDEX, c->ref);
     lua_pushnumber(L, t);
-    if (lua_pcall(L, 1, nres, 0) != LUA_OK) {
+    ++*c->busy;
+    int st = lua_pcall(L, 1, nres, 0);
+    --*c->busy;
+    if (st != LUA_OK) {
         bl_ctx_error(c->ctx, BL_EINVAL, "Lua function failed: %s", lua_tostring(L, -1));
         lua_pop(L, 1);
         return BL_EINVAL;

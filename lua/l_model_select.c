@@ -262,6 +262,8 @@ static void filter_where(lua_State *L, int fidx, bl_model *m, int is_el, int *cu
         for (int d = 0; d < 3; d++) lua_pushnumber(L, c[d]);
         lua_pushinteger(L, cur[i] + 1);
         lua_call(L, 4, 1);
+        /* the predicate may have freed the model (getmetatable(m).__gc(m)): m would dangle */
+        bl_lua_checkmodel(L, 1);
         if (lua_toboolean(L, -1)) cur[k++] = cur[i];
         lua_pop(L, 1);
     }

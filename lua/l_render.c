@@ -610,9 +610,22 @@ static void read_caption(lua_State *L, int opt, const char *fn, bl_lr_prep *P)
     lua_pop(L, 1);
 }
 
+/* The model of the options at opt is still m, alive and of the same size: a frames or deform
+ * function (user Lua called while m is held) may have freed or grown it. */
+static void model_unchanged(lua_State *L, int opt, const char *fn, const bl_model *m, int nn)
+{
+    lua_getfield(L, opt, "model");
+    const bl_model *now = bl_lua_checkmodel(L, -1); /* raises "attempt to use a freed" */
+    if (now != m || now->nnodes != nn)
+        luaL_error(L, "%s: the model changed while it was drawn (by a frames or deform function)", fn);
+    lua_pop(L, 1);
+}
+
 void bl_lr_prepare(lua_State *L, int opt, const char *fn, const bl_model *m,
                    const bl_scene *s, bl_lr_prep *P)
 {
+    int nn0 = bl_scene_nnodes(s); /* the scene's copy of the model's nodes */
+    model_unchanged(L, opt, fn, m, nn0);
     memset(P, 0, sizeof *P);
     bl_render_opts *o = &P->o;
     bl_render_opts_default(o);
@@ -624,6 +637,7 @@ void bl_lr_prepare(lua_State *L, int opt, const char *fn, const bl_model *m,
     lua_pushvalue(L, dobj);
     lua_Integer mode = bl_lua_optinteger_field(L, opt, fn, "mode", 0);
     P->u = read_deform(L, -1, fn, m->nnodes, mode); /* replaces the copy, pushes the values */
+    model_unchanged(L, opt, fn, m, nn0);             /* deform:displacements() is user code */
     double umax = max_disp(P->u, m->nnodes);
     o->scale = P->scale = read_scale(L, opt, fn, s, mode > 0, umax, &P->auto_scale);
     double amp = bl_lua_optnumber_field(L, opt, fn, "amplitude", 1);
@@ -632,6 +646,7 @@ void bl_lr_prepare(lua_State *L, int opt, const char *fn, const bl_model *m,
         for (int i = 0; i < 3 * m->nnodes; i++) P->u[i] *= amp;
     o->disp = P->u;
     read_field(L, opt, fn, m, P->u, lua_isnil(L, dobj) ? 0 : dobj, &P->f);
+    model_unchanged(L, opt, fn, m, nn0);             /* so is deform:field(name) */
     double fs = bl_lua_optnumber_field(L, opt, fn, "field_scale", 1);
     if (!isfinite(fs) || fs == 0) luaL_error(L, "%s: field_scale must be finite and non-zero", fn);
     if (P->f.v && fs != 1)

@@ -33,6 +33,8 @@ static void push_frame_table(lua_State *L, int opt, lua_Integer i, const char *f
         lua_getfield(L, opt, frame_keys[k]);
         lua_setfield(L, t, frame_keys[k]);
     }
+    lua_getfield(L, opt, "model"); /* for bl_lr_prepare's check that a frames function kept it */
+    lua_setfield(L, t, "model");
     if (lua_getfield(L, opt, "frames") == LUA_TFUNCTION) {
         lua_pushinteger(L, i);
         lua_call(L, 1, 1);

@@ -26,6 +26,7 @@ static lsim *checksim(lua_State *L, int idx)
 {
     lsim *u = luaL_checkudata(L, idx, SIM_T);
     if (!u->s && !u->d) bl_lua_freed(L, idx, SIM_T);
+    bl_lua_sim_check_profiles(L, idx);
     return u;
 }
 

@@ -88,6 +88,7 @@ int bl_lua_sim_hist_animate(lua_State *L)
 {
     lsim *u = lua_touserdata(L, lua_upvalueindex(1));
     if (!u || (!u->s && !u->d)) return luaL_error(L, "%s: attempt to use a freed ballast.Simulation", FN);
+    bl_lua_sim_check_deps(L, lua_upvalueindex(1), u);
     luaL_checktype(L, 2, LUA_TTABLE);
     lua_settop(L, 2);
     static const char *const keys[] = { "path", "out", "field", "camera", "span", "every", "from", "to",

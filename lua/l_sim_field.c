@@ -39,6 +39,33 @@ void bl_lua_sim_results_free(lua_State *L, lsim *u)
     u->ug = NULL;
 }
 
+void bl_lua_sim_check_profiles(lua_State *L, int simidx)
+{
+    simidx = lua_absindex(L, simidx);
+    if (lua_getiuservalue(L, simidx, 1) == LUA_TTABLE) {   /* the wheelsets' profiles */
+        for (int i = 1; lua_rawgeti(L, -1, i) != LUA_TNIL; i++) {
+            bl_lua_checkprofile(L, -1);
+            lua_pop(L, 1);
+        }
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+}
+
+void bl_lua_sim_check_deps(lua_State *L, int simidx, const lsim *u)
+{
+    bl_lua_sim_check_profiles(L, simidx);
+    if (lua_getiuservalue(L, simidx, 2) != LUA_TTABLE) {   /* method = "direct": none kept */
+        lua_pop(L, 1);
+        return;
+    }
+    lua_getfield(L, -1, "model");
+    if (u->model && bl_lua_checkmodel(L, -1) != u->model) luaL_error(L, "ballast.Simulation: its model was replaced");
+    lua_getfield(L, -2, "modes");
+    if (u->modes && bl_lua_checkmodes(L, -1) != u->modes) luaL_error(L, "ballast.Simulation: its modes were replaced");
+    lua_pop(L, 3);
+}
+
 bl_field_basis *bl_lua_sim_basis(lua_State *L, lsim *u, const char *fn)
 {
     if (!u->s) luaL_error(L, "%s: full fields need the modal run (method = \"modal\")", fn);
@@ -291,6 +318,7 @@ static lsim *field_sim(lua_State *L, int i)
 {
     lua_getiuservalue(L, i, 1);
     lsim *u = lua_touserdata(L, -1);
+    if (u && (u->s || u->d)) bl_lua_sim_check_deps(L, lua_gettop(L), u);
     lua_pop(L, 1);
     return u;
 }
@@ -390,6 +418,7 @@ static lsim *upsim(lua_State *L, const char *fn)
 {
     lsim *u = lua_touserdata(L, lua_upvalueindex(1));
     if (!u || (!u->s && !u->d)) luaL_error(L, "%s: attempt to use a freed ballast.Simulation", fn);
+    bl_lua_sim_check_deps(L, lua_upvalueindex(1), u);
     return u;
 }
 

@@ -52,6 +52,12 @@ int bl_lua_sim_read_stress_probe(lua_State *L, int t, const char *fn, struct bl_
 void bl_lua_sim_hist_methods(lua_State *L, int simidx);
 /* Free the results' caches of u (at __gc). */
 void bl_lua_sim_results_free(lua_State *L, lsim *u);
+/* The Model and Modes the Simulation at simidx was made of (its user value 2 keeps them from
+ * the collector) are still alive: an explicit __gc of either raises "attempt to use a freed
+ * ballast.Model" here instead of letting the results read freed memory. */
+void bl_lua_sim_check_deps(lua_State *L, int simidx, const lsim *u);
+/* The wheelsets' Profiles (user value 1) are alive: the run evaluates them. */
+void bl_lua_sim_check_profiles(lua_State *L, int simidx);
 /* The ballast.Field class (one recovered frame). */
 void bl_lua_open_sim_field(lua_State *L);
 

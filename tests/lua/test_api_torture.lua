@@ -672,6 +672,51 @@ do
   if not ok2 then check_error(err2, "Rail:set_state", "set_state", nil, "Rail:set_state with its profile freed") end
 end
 
+-- ---- callbacks that free or re-enter the object that calls them ---------------------------
+-- (found by hand after the storm: Model:select's where, a System's force function, a
+-- render_sequence frames function, a Rail or simulation outliving its freed Profile/Model)
+do
+  local function must_raise(what, pat, f)
+    ncalls = ncalls + 1
+    local ok, err = pcall(f)
+    if ok then report(what, what .. ": no error")
+    elseif not tostring(err):find(pat) then report(what, what .. ": " .. tostring(err) .. " (want " .. pat .. ")") end
+  end
+  local m1 = beam_model()
+  must_raise("select where frees the model", "freed ballast.Model",
+    function() return m1:select{ where = function() free(m1); return true end } end)
+  local m2 = beam_model()
+  ncalls = ncalls + 1
+  T.eq(#m2:select{ where = function(x)
+    m2:beam{ from = { 0, 5 + x, 0 }, to = { 1, 5 + x, 0 }, n = 20, section = "sq", material = "steel" }
+    return true end }, 5, "select where growing the model: the 5 nodes it started with")
+  local s1 = ballast.system{ dt = 1e-3 }
+  local b1 = s1:rigid{ mass = 1, inertia = { 1, 1, 1 } }
+  s1:force{ body = b1, value = function() s1:run{ duration = 0.01, progress = false }; return { 0, 0, 1 } end }
+  must_raise("force callback runs its system", "the system is running",
+    function() return s1:run{ duration = 0.005, progress = false } end)
+  local s2 = ballast.system{ dt = 1e-3 }
+  local b2 = s2:rigid{ mass = 1, inertia = { 1, 1, 1 } }
+  s2:force{ body = b2, value = function() free(s2); return { 0, 0, 1 } end }
+  must_raise("force callback frees its system", "cannot free a running system",
+    function() return s2:step(2) end)
+  T.check(s2:time() >= 0, "the system survives a callback that tried to free it")
+  local m3 = beam_model()
+  must_raise("render_sequence frames function frees the model", "freed ballast.Model", function()
+    return ballast.render_sequence{ model = m3, count = 2, size = { 16, 16 }, out = tmp("torture_re.png"),
+      frames = function() free(m3); return {} end } end)
+  local s3, sm3, smodes3 = fresh_sim()
+  local h3 = s3:run()
+  free(sm3)
+  must_raise("history:field with its model freed", "freed ballast.Model", function() return h3:field{ index = 1 } end)
+  free(smodes3)
+  local pr = c.profile{ points = { { -0.03, 0.002 }, { 0, 0 }, { 0.03, 0.002 } }, kind = "rail" }
+  local rl = c.rail{ profile = pr, x = { 0, 1, 2 } }
+  free(pr)
+  must_raise("wheel_rail on a Rail whose Profile was freed", "freed ballast.Profile", function()
+    return c.wheel_rail{ rail = rl, wheel = Pcone, position = { 1, -0.75, 0.46 } } end)
+end
+
 -- ---- the pure-Lua library (scripts/*.lua): wrong types only (a valid table builds a model) ----
 local seen_tables = {}   -- bridge.probe is track.probe: tortured (and named) once
 for _, mod in ipairs{ "track", "bridge", "study", "pretty" } do
