@@ -20,6 +20,12 @@ bl_ctx *bl_ctx_new(void)
     bl_ctx *c = calloc(1, sizeof *c);
     if (!c) return NULL;
     c->progress_tty = -1;
+    /* failure injection from outside (tests of whole scripts): see ctx.h */
+    const char *f = getenv("BALLAST_FAIL_ALLOC");
+    if (f && *f) {
+        long n = strtol(f, NULL, 10);
+        if (n > 0) bl_ctx_fail_alloc_after(c, n);
+    }
     return c;
 }
 

@@ -127,6 +127,9 @@ int bl_grow(bl_ctx *ctx, void **arr, int *cap, int need, size_t sz, const char *
  * bl_ctx_fault_tick() is what the allocator hooks of core/fe (bl_cholmod_hooks, assembly.h)
  * call.  Not thread-safe; never armed outside tests. */
 void bl_ctx_fail_alloc_after(bl_ctx *ctx, long n);
+/* The environment variable BALLAST_FAIL_ALLOC=n arms every new context (bl_ctx_new) the same
+ * way, so a whole `ballast` script can be run with its n-th allocation failing
+ * (tests/py/test_fault_inject_lua.py); unset in normal use. */
 /* The armed context (NULL when none). */
 bl_ctx *bl_ctx_fault_context(void);
 /* One allocation attempt on ctx (lib = 1: by a library's allocator hook): returns 1 (and
