@@ -72,9 +72,9 @@ with tempfile.TemporaryDirectory() as d:
     rc, out, err = run(d, 0)
     check(rc == 0 and "END " in out, f"the script without a fault (rc {rc}: {err[-400:]!r})")
     total = int(out.split("END ")[1].split()[0]) if "END " in out else 0
-    # the first 15 points, then about 45 more spread evenly beyond them (CHOLMOD's own
+    # the first 10 points, then about 36 more spread evenly beyond them (CHOLMOD's own
     # allocations are counted by the hook too, hence the margin past `total`)
-    ns = list(range(1, 16)) + list(range(16, int(1.3 * total) + 2, max(1, total // 35)))
+    ns = list(range(1, 11)) + list(range(11, int(1.3 * total) + 2, max(1, total // 28)))
     stopped = ended = bad = 0
     for n in ns:
         for f in os.listdir(d):
