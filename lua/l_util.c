@@ -177,6 +177,7 @@ void *bl_lua_checkudata_field(lua_State *L, int idx, const char *fn, const char 
 static const char *num_str(char *buf, size_t n, lua_State *L, int idx)
 {
     if (lua_isinteger(L, idx)) snprintf(buf, n, "%lld", (long long)lua_tointeger(L, idx));
+    else if (isnan(lua_tonumber(L, idx))) snprintf(buf, n, "NaN");
     else snprintf(buf, n, "%.17g", (double)lua_tonumber(L, idx));
     return buf;
 }
@@ -187,15 +188,17 @@ lua_Integer bl_lua_checkcount(lua_State *L, int idx, const char *fn, const char 
     lua_Integer v = 0;
     if (lua_type(L, idx) != LUA_TNUMBER)
         return luaL_error(L, "%s: %s must be an integer, got %s", fn, what, luaL_typename(L, idx));
+    int in_range = 1;
     if (lua_isinteger(L, idx)) v = lua_tointeger(L, idx);
     else {
         lua_Number x = lua_tonumber(L, idx);
         char b[48];
-        if (x != floor(x) || !lua_numbertointeger(x, &v))
+        if (x != floor(x)) /* 0.5, NaN */
             return bl_lua_errorf(L, "%s: %s must be an integer, got %s", fn, what,
                                  num_str(b, sizeof b, L, idx));
+        in_range = lua_numbertointeger(x, &v); /* 1e300, inf: whole but beyond any count */
     }
-    if (v < lo || v > hi) {
+    if (!in_range || v < lo || v > hi) {
         char b[48];
         return bl_lua_errorf(L, "%s: %s must be an integer in %lld..%lld, got %s", fn, what,
                              (long long)lo, (long long)hi, num_str(b, sizeof b, L, idx));
