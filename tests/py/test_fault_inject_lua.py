@@ -75,6 +75,8 @@ with tempfile.TemporaryDirectory() as d:
     # the first 10 points, then about 36 more spread evenly beyond them (CHOLMOD's own
     # allocations are counted by the hook too, hence the margin past `total`)
     ns = list(range(1, 11)) + list(range(11, int(1.3 * total) + 2, max(1, total // 28)))
+    if os.environ.get("FI_ALL"):   # the long run: every point (docs/robustness.md)
+        ns = list(range(1, int(1.3 * total) + 2))
     stopped = ended = bad = 0
     for n in ns:
         for f in os.listdir(d):
