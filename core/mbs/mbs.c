@@ -411,6 +411,13 @@ static int check_magnitudes(bl_mbs *s, double t, const double *y)
         const bl_body *b = &s->bodies[i];
         for (int j = 0; j < b->nq; j++) {
             double x = y[b->iq + j];
+            int jm = j - (b->type == BL_BODY_FFR && !b->fixed_frame ? 7 : 0);
+            if ((!isfinite(x) || fabs(x) > 1e15) && b->type == BL_BODY_FFR && jm >= 0)
+                return bl_ctx_error(s->ctx, BL_EDIVERGE,
+                                    "integration diverged at t = %.9g s: FFR body '%s' modal "
+                                    "coordinate of mode %d = %g; results up to the previous "
+                                    "step are kept (reduce the step or check stiffness/"
+                                    "constraints)", t, b->name, jm + 1, x);
             if (!isfinite(x) || fabs(x) > 1e15)
                 return bl_ctx_error(s->ctx, BL_EDIVERGE,
                                     "integration diverged at t = %.9g s: body '%s' position "
@@ -423,14 +430,20 @@ static int check_magnitudes(bl_mbs *s, double t, const double *y)
          * 10 m) means the solution has diverged (e.g. a linear spinning beam without
          * stiffening) */
         const double *q = bl_mbs_kin_modal(s, b, y);
-        double u = 0;
-        for (int k = 0; k < b->nmodes; k++) u += fabs(q[k]) * b->ffr->amp[k];
-        if (u > 10 * fmax(b->ffr->size, 1.0))
+        double u = 0, umax = -1;
+        int kmax = 0;
+        for (int k = 0; k < b->nmodes; k++) {
+            double uk = fabs(q[k]) * b->ffr->amp[k];
+            u += uk;
+            if (!(uk <= umax)) umax = uk, kmax = k;   /* the largest part (NaN first) */
+        }
+        if (!(u <= 10 * fmax(b->ffr->size, 1.0)))   /* NaN too */
             return bl_ctx_error(s->ctx, BL_EDIVERGE,
                                 "integration diverged at t = %.9g s: the elastic displacement of "
-                                "FFR body '%s' reached %.3g m, more than 10 times its size %.3g m "
-                                "(unstable model or step); results up to the previous step are "
-                                "kept", t, b->name, u, b->ffr->size);
+                                "FFR body '%s' reached %.3g m, more than 10 times its size %.3g m, "
+                                "the largest part in mode %d (unstable model or step); results "
+                                "up to the previous step are kept", t, b->name, u, b->ffr->size,
+                                kmax + 1);
     }
     return 0;
 }

@@ -12,6 +12,8 @@
  *  2. mbs: a stiff oscillator integrated with a step 100x beyond RK4's stability limit
  *     diverges -> BL_EDIVERGE naming the time and the body; the history keeps the rows up
  *     to the last good step (finite, before the failure time);
+ *     The same for a flexible body: the track's modes integrated far beyond their stable step
+ *     -> naming the FFR body and the mode;
  *  3. sim: a time step above the contact's stability limit is refused before the run, an
  *     absurd end time (1e300 s, NaN) and a history beyond the memory budget are refused with
  *     the parameter to change; a wheelset running off the rails stops with the error
@@ -324,6 +326,40 @@ static void test_sim(bl_ctx *ctx)
         ASSERT_TRUE(xl > 5.0 && isfinite(xl));
     }
     bl_sim_free(&s);
+
+    /* the track's modes as a fixed-frame FFR body, integrated by RK4 at 10x the stable step
+     * of its highest mode from a small initial deflection: the divergence names the mode */
+    int nodes[2 * NN];
+    for (int k = 0; k < 2; k++)
+        for (int i = 0; i < NN; i++) nodes[k * NN + i] = t.node[k][i];
+    bl_modes_rows *rows = NULL;
+    bl_ffr_data fd;
+    memset(&fd, 0, sizeof fd);
+    ASSERT_EQ_INT(bl_modes_rows_extract(ctx, t.md, t.dm, t.m->x, nodes, 2 * NN, 0, &rows), 0);
+    ASSERT_EQ_INT(bl_sim_ffr_data(ctx, rows, &fd), 0);
+    bl_mbs *ms = NULL;
+    ASSERT_EQ_INT(bl_mbs_new(ctx, &ms), 0);
+    double *q0 = bl_calloc(ctx, (size_t)fd.nmodes, sizeof(double)), wmax = 0;
+    for (int k = 0; k < fd.nmodes; k++) {
+        q0[k] = 1e-6;
+        wmax = fmax(wmax, fd.omega[k]);
+    }
+    ASSERT_TRUE(bl_mbs_add_ffr(ms, "track", &fd, 1, NULL, NULL, q0, NULL) > 0);
+    bl_ode_opts oo = {0};
+    oo.method = BL_INT_RK4, oo.h = 28 / wmax;
+    ASSERT_EQ_INT(bl_mbs_set_integrator(ms, &oo), 0);
+    bl_mbs_run_opts ro = {.t_end = 2000 / wmax * 28};
+    bl_mbs_hist *mh = NULL;
+    ASSERT_EQ_INT(bl_mbs_run(ms, &ro, &mh), BL_EDIVERGE);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "FFR body 'track'");
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "the largest part in mode ");
+    printf("FFR: %s\n", bl_ctx_message(ctx));
+    ASSERT_TRUE(mh && mh->nrow >= 1);
+    bl_mbs_hist_free(&mh);
+    bl_mbs_free(&ms);
+    bl_free(ctx, q0);
+    bl_ffr_data_release(ctx, &fd);
+    bl_modes_rows_free(ctx, &rows);
     free_track(ctx, &t);
     bl_profile_free(&wp);
     bl_profile_free(&rp);
