@@ -24,6 +24,10 @@ bl_ctx *bl_lua_ctx(lua_State *L);
 
 /* Raise the context's last error as a Lua error: "fn: message".  Never returns. */
 int bl_lua_fail(lua_State *L, const char *fn);
+/* A user's string made safe to quote in an error message: control bytes (ESC, NUL, ...) become
+ * \ooo escapes, so a message never writes raw terminal codes; at most 200 bytes are kept.
+ * Pushed on the stack (the caller raises right after), returned. */
+const char *bl_lua_safe(lua_State *L, const char *s);
 /* luaL_error with printf formats (lua_pushfstring knows no %g, %.3f, %zu); raises. */
 int bl_lua_errorf(lua_State *L, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -62,7 +62,7 @@ static int body_ref(lua_State *L, lsys *u, int idx, const char *fn, const char *
 {
     if (lua_type(L, idx) == LUA_TSTRING) {
         int b = bl_mbs_find_body(u->s, lua_tostring(L, idx));
-        if (b < 0) luaL_error(L, "%s: field '%s': no body named '%s'", fn, field, lua_tostring(L, idx));
+        if (b < 0) luaL_error(L, "%s: field '%s': no body named '%s'", fn, field, bl_lua_safe(L, lua_tostring(L, idx)));
         return b;
     }
     if (!lua_isinteger(L, idx))

@@ -417,7 +417,8 @@ static unsigned parse_dofs(lua_State *L, const char *fn, const char *s)
         else if (!strcmp(t, "r")) b = 0x38;
         for (int d = 0; d < 6; d++)
             if (!strcmp(t, names[d])) b = 1u << d;
-        if (!b) luaL_error(L, "%s: field 'dof': unknown DOF '%s' (use ux uy uz rx ry rz, u, r or all)", fn, t);
+        if (!b) luaL_error(L, "%s: field 'dof': unknown DOF '%s' (use ux uy uz rx ry rz, u, r or all)", fn,
+                           bl_lua_safe(L, t));
         mask |= b;
     }
     return mask;

@@ -289,7 +289,7 @@ int bl_lua_model_export(lua_State *L)
     int st;
     if (has_ext(path, ".inp")) st = bl_io_write_inp(m, path);
     else if (has_ext(path, ".vtu")) st = bl_io_write_vtu(m, path, f, nf, binary);
-    else return luaL_error(L, "%s: unknown file type of '%s' (use .inp or .vtu)", fn, path);
+    else return luaL_error(L, "%s: unknown file type of '%s' (use .inp or .vtu)", fn, bl_lua_safe(L, path));
     if (st) return bl_lua_fail(L, fn);
     return 0;
 }

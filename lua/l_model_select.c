@@ -102,7 +102,7 @@ static const int *toitems(lua_State *L, int idx, bl_model *m, int want_el, const
     if (lua_type(L, idx) == LUA_TSTRING) {
         int k = bl_model_find_set(m, lua_tostring(L, idx), want_el);
         if (k < 0) luaL_error(L, "%s: %s: no %s set named '%s'", fn, what, kind,
-                              lua_tostring(L, idx));
+                              bl_lua_safe(L, lua_tostring(L, idx)));
         *n = m->set[k].n;
         lua_pushnil(L);
         return m->set[k].items;

@@ -343,7 +343,7 @@ static void read_field(lua_State *L, int opt, const char *fn, const bl_model *m,
         }
         if (!(deform_obj && has_method(L, deform_obj, "field")))
             luaL_error(L, "%s: unknown field '%s' (built-in: ux, uy, uz, umag, x, y, z, part; "
-                       "or an array of %d nodal or %d element values)", fn, name, m->nnodes,
+                       "or an array of %d nodal or %d element values)", fn, bl_lua_safe(L, name), m->nnodes,
                        m->nel);
         f->units = named_field_units(name);
         lua_getfield(L, deform_obj, "field");
@@ -469,7 +469,7 @@ static void read_colors(lua_State *L, int opt, const char *fn, bl_lr_prep *P)
     const char *cm = bl_lua_optstring_field(L, opt, fn, "colormap", "viridis");
     o->colormap = bl_colormap_find(cm);
     if (o->colormap < 0)
-        luaL_error(L, "%s: unknown colormap '%s' (one of %s)", fn, cm, bl_colormap_names());
+        luaL_error(L, "%s: unknown colormap '%s' (one of %s)", fn, bl_lua_safe(L, cm), bl_colormap_names());
     if (lua_getfield(L, opt, "range") != LUA_TNIL) {
         double r[2];
         bl_lr_read_vec(L, -1, fn, "range", 2, r);

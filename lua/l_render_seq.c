@@ -128,7 +128,7 @@ static void seq_paths(lua_State *L, const char *fn, const char *out, const char 
         }
     } else if (!dot || strcmp(dot, ".png") != 0) {
         luaL_error(L, "%s: out = '%s' must end in .png (numbered frames) or .mp4, .webm, .gif, "
-                   ".mkv, .avi (an animation)", fn, out);
+                   ".mkv, .avi (an animation)", fn, bl_lua_safe(L, out));
     }
     snprintf(so->stem, sizeof so->stem, "%.*s", (int)(stem < 1000 ? stem : 1000), out);
 }
@@ -251,7 +251,7 @@ static const char *read_encoder(lua_State *L, const char *fn)
     if (ft == LUA_TSTRING) {
         prog = lua_tostring(L, -1);
         if (access(prog, X_OK) != 0)
-            luaL_error(L, "%s: ffmpeg = '%s' is not an executable file", fn, prog);
+            luaL_error(L, "%s: ffmpeg = '%s' is not an executable file", fn, bl_lua_safe(L, prog));
     } else if (ft == LUA_TBOOLEAN) {
         if (!lua_toboolean(L, -1)) prog = NULL;
     } else if (ft != LUA_TNIL) {

@@ -352,7 +352,7 @@ static int field_field(lua_State *L)
     int c, k = bl_lua_field_kind(name, &c);
     if (k == BL_FK_NONE)
         return luaL_error(L, "%s: unknown field '%s' (ux uy uz umag rx ry rz, sxx syy szz sxy "
-                          "syz szx, exx eyy ezz gxy gyz gzx, vm)", fn, name);
+                          "syz szx, exx eyy ezz gxy gyz gzx, vm)", fn, bl_lua_safe(L, name));
     lua_createtable(L, f->nn, 0);
     if (k == BL_FK_DISP) {
         for (int i = 0; i < f->nn; i++) {
@@ -485,7 +485,8 @@ int bl_lua_fieldset_read(lua_State *L, int opt, const char *key, lsim *u, int pa
         int c = 0, k = nm ? bl_lua_field_kind(nm, &c) : BL_FK_NONE;
         if (k == BL_FK_NONE)
             luaL_error(L, "%s: %s[%d] = '%s' is not a field (ux uy uz umag rx ry rz, sxx syy szz "
-                       "sxy syz szx, exx .. gzx, vm)", fn, key, i + 1, nm ? nm : luaL_typename(L, -1));
+                       "sxy syz szx, exx .. gzx, vm)", fn, key, i + 1,
+                       nm ? bl_lua_safe(L, nm) : luaL_typename(L, -1));
         lua_pop(L, 1);
         fs->name[i] = nm;   /* kept alive by the options table */
         fs->kind[i] = k, fs->comp[i] = c;

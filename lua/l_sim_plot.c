@@ -37,7 +37,7 @@ static int column(lua_State *L, const bl_hist *h, const char *name, const char *
 {
     int c = bl_hist_find(h, name);
     if (c < 0) luaL_error(L, "history:plot: field '%s': no history column '%s' (e.g. t, probes.<name>.uz, "
-                          "loads.1.force, energy.work)", field, name);
+                          "loads.1.force, energy.work)", field, bl_lua_safe(L, name));
     return c;
 }
 

@@ -42,11 +42,32 @@ bl_ctx *bl_lua_ctx(lua_State *L)
     return *pc;
 }
 
+/* copy src into dst[n] with control bytes as \ooo (n >= 8) */
+static void safe_copy(char *dst, size_t n, const char *src)
+{
+    size_t k = 0;
+    for (const unsigned char *p = (const unsigned char *)src; *p && k + 5 < n; p++) {
+        if (*p < 32 && *p != '\n' && *p != '\t') k += (size_t)snprintf(dst + k, n - k, "\\%03o", *p);
+        else if (*p == 127) k += (size_t)snprintf(dst + k, n - k, "\\177");
+        else dst[k++] = (char)*p;
+    }
+    dst[k] = 0;
+}
+
+const char *bl_lua_safe(lua_State *L, const char *s)
+{
+    char buf[4 * 200 + 8];
+    char cut[201];
+    snprintf(cut, sizeof cut, "%s", s ? s : "");
+    safe_copy(buf, sizeof buf, cut);
+    return lua_pushstring(L, buf);
+}
+
 int bl_lua_fail(lua_State *L, const char *fn)
 {
     bl_ctx *c = bl_lua_ctx(L);
-    char msg[BL_MSG_MAX + 64];
-    snprintf(msg, sizeof msg, "%s", bl_ctx_message(c));
+    char msg[4 * BL_MSG_MAX + 64];
+    safe_copy(msg, sizeof msg, bl_ctx_message(c)); /* core messages quote file names, names */
     int st = c->status;
     bl_ctx_clear(c);
     if (!msg[0]) snprintf(msg, sizeof msg, "failed (%s)", bl_status_name(st));
@@ -335,6 +356,7 @@ int bl_lua_checkenum(lua_State *L, int idx, const char *fn, const char *what,
         return luaL_error(L, "%s: %s must be a string, got %s", fn, what, luaL_typename(L, idx));
     for (int i = 0; choices[i]; i++)
         if (strcmp(choices[i], s) == 0) return i;
+    s = bl_lua_safe(L, s);
     luaL_Buffer b;
     luaL_buffinit(L, &b);
     for (int i = 0; choices[i]; i++) {
@@ -490,12 +512,13 @@ static int l_checkopts(lua_State *L)
 
 int bl_lua_errorf(lua_State *L, const char *fmt, ...)
 {
-    char buf[1024];
+    char buf[1024], safe[4 * 1024 + 8];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
-    return luaL_error(L, "%s", buf);
+    safe_copy(safe, sizeof safe, buf);
+    return luaL_error(L, "%s", safe);
 }
 
 static int l_options(lua_State *L)
@@ -511,7 +534,7 @@ static int l_options(lua_State *L)
             double b = tm == LUA_TNUMBER ? lua_tonumber(L, -1) : bl_mem_parse(lua_tostring(L, -1));
             if (!(b > 0) || !isfinite(b))
                 return luaL_error(L, "ballast.options: memory = %s: give bytes > 0, a size like "
-                                  "\"2G\" or \"512M\", or false", lua_tostring(L, -1));
+                                  "\"2G\" or \"512M\", or false", bl_lua_safe(L, lua_tostring(L, -1)));
             bl_mem_budget_set(b);
         } else if (tm != LUA_TNIL)
             return luaL_error(L, "ballast.options: memory must be a number, a string or false");

@@ -126,7 +126,10 @@ local function sim_args()
            probes = { mid = { node = Spath[11] } }, t_end = 0.004, dt = 1e-3, every = 1e-3 }
 end
 local Vsim = ballast.simulation(sim_args())
-local Vh = Vsim:run()
+Vsim:run()
+-- the history methods read their simulation's current history: a second simulation, never
+-- run by the storm, keeps it at 5 rows (Simulation:run(0.5) would make h:animate draw 250 frames)
+local Vh = ballast.simulation(sim_args()):run()
 local Vfield = Vh:field{ index = 2 }
 local Vimg = ballast.read_png((function()
   local p = tmp("torture_img.png")
@@ -142,7 +145,7 @@ local BAD = {
   { "1e300", 1e300 }, { "-1e300", -1e300 }, { "2^53", 2.0 ^ 53 }, { "2^31", 2 ^ 31 },
   { "2^32+1", 2 ^ 32 + 1 }, { "-2^31", -2 ^ 31 }, { "maxinteger", math.maxinteger },
   { "mininteger", math.mininteger }, { "1e-320", 1e-320 }, { "''", "" }, { "'x'", "x" },
-  { "'1'", "1" }, { "{}", {} }, { "{1,2,3}", { 1, 2, 3 } }, { "{x=1}", { x = 1 } },
+  { "'1'", "1" }, { "control bytes", "a\1b\27[31mc\255\0d" }, { "{}", {} }, { "{1,2,3}", { 1, 2, 3 } }, { "{x=1}", { x = 1 } },
   { "function", function() return 1 end }, { "erroring function", function() error("boom") end },
   { "Progress", Vprog }, { "Image", Vimg },
 }
