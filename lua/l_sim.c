@@ -329,8 +329,9 @@ static void run_opts(lua_State *L, lsim *u, double lead_speed, bl_sim_opts *o)
         bl_lua_check_steps(L, FN, dist >= 0 ? "fields 'distance' (over the speed) and 'dt'"
                                             : "fields 't_end' and 'dt'", t_end, o->dt, "steps");
         /* sampling finer than the step records every step */
-        bl_lua_check_steps(L, FN, "field 'every'", t_end, o->every > o->dt ? o->every : o->dt,
-                           "history rows");
+        bl_lua_check_steps(L, FN, dist >= 0 ? "fields 'distance' (over the speed) and 'every'"
+                                            : "fields 't_end' and 'every'", t_end,
+                           o->every > o->dt ? o->every : o->dt, "history rows");
     }
     o->quiet = !bl_lua_optboolean_field(L, 1, FN, "progress", 1);
 }

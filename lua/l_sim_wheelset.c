@@ -73,10 +73,11 @@ static void read_wheelset(lua_State *L, int wi, int k, bl_wheeltrack_sim_opts *o
     double *f[] = { &o->ws.speed, &o->ws.axle_load, &o->ws.x0, &o->ws.z0, &o->ws.r0,
                     &o->ws.half_span, &o->ws.mass, &o->ws.Ixx, &o->ws.Iyy, &o->ws.Izz,
                     &o->ws.kl, &o->ws.kt, &o->ws.cl, &o->ws.ct, &o->ws.g };
-    for (int i = 0; i < 15; i++) *f[i] = bl_lua_optnumber_field(L, wi, fn, keys[i + 1], *f[i]);
-    o->y0 = bl_lua_optnumber_field(L, wi, fn, "y0", 0);
-    o->yaw = bl_lua_optnumber_field(L, wi, fn, "yaw", 0);
-    o->wt.contact.mu = bl_lua_optnumber_field(L, wi, fn, "mu", o->wt.contact.mu);
+    /* finite: x0 = inf reached the contact search as "a wheelset at x = inf m" */
+    for (int i = 0; i < 15; i++) *f[i] = bl_lua_optfinite_field(L, wi, fn, keys[i + 1], *f[i]);
+    o->y0 = bl_lua_optfinite_field(L, wi, fn, "y0", 0);
+    o->yaw = bl_lua_optfinite_field(L, wi, fn, "yaw", 0);
+    o->wt.contact.mu = bl_lua_optfinite_field(L, wi, fn, "mu", o->wt.contact.mu);
     o->wt.rail_torsion = bl_lua_optboolean_field(L, wi, fn, "rail_torsion", 0);
     const char *cr = bl_lua_optstring_field(L, wi, fn, "creep", NULL);
     if (cr) {
