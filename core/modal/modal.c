@@ -787,7 +787,7 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
     if ((st = bl_modal_work_factor(w, K, M, o->progress_out)) != 0) return st;
     if ((st = modal_compute(w, o, count, &nfound, &lam, &X, &nret, &q)) == 0)
         st = modal_finish(w, o, K, M, lam, X, nfound, nret, &q, out);
-    have_q = q.res != NULL && o->nenrich == 0;
+    have_q = q.res != NULL;   /* the modes' figures are measured: only enrichment's left */
     /* *out holds copies of the pairs: release them before the enrichment's n x k blocks
      * (the peak memory of a large enriched solve) */
     modal_q_free(w->ctx, &q);
@@ -796,9 +796,9 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
     if (!st && o->nenrich > 0) st = bl_modal_enrich_work(w, K, M, o->enrich, o->nenrich, out);
     if (!st && o->trunc_nf > 0)   /* truncation check with this factorization (sigma = 0) */
         st = modal_truncation_hook(w, o, *out);
-    if (!st && !have_q) {
+    if (!st && (!have_q || o->nenrich > 0)) {
         double t0 = bl_time_now();
-        st = bl_modal_residuals(w->ctx, w->cc, K, M, *out);
+        st = bl_modal_residuals_from(w->ctx, w->cc, K, M, *out, have_q ? (*out)->nmodes : 0);
         w->stats->t_resid += bl_time_now() - t0;
     }
     if (st) bl_modes_free(out);

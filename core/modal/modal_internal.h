@@ -82,6 +82,11 @@ int bl_modal_check_complete_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse
  * below s; records sturm_count/sturm_shift in m, BL_ESTATE naming the missed or spurious
  * number when they differ. */
 int bl_modal_sturm_verdict(bl_ctx *ctx, bl_modes *m, double s, int cnt, int held);
+/* bl_modal_residuals for the columns from `first` on (their residuals, and their inner
+ * products with every column in orth_err, combined with the orth_err the first columns
+ * already carry). */
+int bl_modal_residuals_from(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
+                            cholmod_sparse *M, bl_modes *m, int first);
 /* Dense path (n <= BL_MODAL_DENSE_MAX): every finite eigenpair (ascending). */
 int bl_modal_dense(bl_modal_work *w, int want, int *nfound, double **lam, double **X);
 /* Enrichment with the work's factorization (see bl_modal_enrich). */

@@ -25,6 +25,12 @@
 int bl_modal_residuals(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, cholmod_sparse *M,
                        bl_modes *m)
 {
+    return bl_modal_residuals_from(ctx, cc, K, M, m, 0);
+}
+
+int bl_modal_residuals_from(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
+                            cholmod_sparse *M, bl_modes *m, int first)
+{
     if (m->rows || (size_t)m->ndof != K->nrow)
         return bl_ctx_error(ctx, BL_EINVAL, "modal residuals: the modes have %d rows%s, K has "
                             "%zu", m->ndof, m->rows ? " (restricted)" : "", K->nrow);
@@ -36,9 +42,12 @@ int bl_modal_residuals(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, cholm
     double *KX = bl_malloc(ctx, sizeof(double) * (size_t)n * POST_BLK);
     double *MX = bl_malloc(ctx, sizeof(double) * (size_t)n * POST_BLK);
     double *G = bl_malloc(ctx, sizeof(double) * (size_t)(nc > 0 ? nc : 1) * POST_BLK);
-    double err = 0;
+    /* columns before `first` keep their residuals and orth_err (measured before, among
+     * themselves); the others are measured, with their inner products against all columns */
+    double err = first > 0 && isfinite(m->orth_err) ? m->orth_err : 0;
+    if (first < 0 || first > nc) first = 0;
     if (!KX || !MX || !G) st = BL_ENOMEM;
-    for (int j0 = 0; !st && j0 < nc; j0 += POST_BLK) {
+    for (int j0 = first; !st && j0 < nc; j0 += POST_BLK) {
         int k = nc - j0 < POST_BLK ? nc - j0 : POST_BLK;
         const double *P = m->phi + (size_t)j0 * n;
         if ((st = bl_modal_mmul(&w, K, P, KX, k)) || (st = bl_modal_mmul(&w, M, P, MX, k)))
@@ -188,6 +197,7 @@ static int enrich_pack(bl_modal_work *w, bl_modes **mp, const double *Q, const d
     r->sturm_count = m->sturm_count;
     r->sturm_shift = m->sturm_shift;
     r->fingerprint = m->fingerprint;
+    r->orth_err = m->orth_err;   /* of the mode block; the enrichment's is measured after */
     bl_modes_free(mp);
     *mp = r;
     return BL_OK;

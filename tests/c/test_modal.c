@@ -309,6 +309,40 @@ static void test_threads(void)
     trip_free(&tm);
 }
 
+/* With static corrections the modes keep the figures measured while locking and only the
+ * enrichment columns are measured afterwards: all of them must equal a fresh computation of
+ * every column (bl_modal_residuals). */
+static void test_enrich_figures(void)
+{
+    trip tk, tm;
+    tensor_pair(3, 16, &tk, &tm);   /* locks at 1e-9: not purified */
+    cholmod_sparse *K = trip_to_sparse(&tk, &cc), *M = trip_to_sparse(&tm, &cc);
+    int dofs[3] = {100, 1500, 2900};
+    bl_modal_stats st;
+    bl_modal_opts o;
+    bl_modal_opts_default(&o);
+    o.count = 12;
+    o.enrich = dofs;
+    o.nenrich = 3;
+    bl_modes *m = NULL;
+    ASSERT_EQ_INT(bl_modal_solve(ctx, &cc, K, M, &o, &m, &st), 0);
+    ASSERT_EQ_INT(st.purified, 0);   /* the kept-figures path is the one under test */
+    if (m) {
+        ASSERT_EQ_INT(m->nenrich, 3);
+        double r0[16], o0 = m->orth_err;
+        for (int j = 0; j < m->ncols; j++) r0[j] = m->resid[j];
+        ASSERT_EQ_INT(bl_modal_residuals(ctx, &cc, K, M, m), 0);
+        for (int j = 0; j < m->ncols; j++) ASSERT_NEAR(r0[j], m->resid[j], 1e-3);
+        ASSERT_TRUE(isfinite(o0) && o0 <= 1e-10);
+        ASSERT_NEAR(o0, m->orth_err, 1e-3);
+    }
+    bl_modes_free(&m);
+    cholmod_free_sparse(&K, &cc);
+    cholmod_free_sparse(&M, &cc);
+    trip_free(&tk);
+    trip_free(&tm);
+}
+
 int main(void)
 {
     ctx = bl_ctx_new();
@@ -324,6 +358,7 @@ int main(void)
     test_range();
     test_range_inertia();
     test_threads();
+    test_enrich_figures();
     test_free_shift(2000);
     test_free_shift(300);
     test_purify_modes();
