@@ -29,7 +29,9 @@ lsys *bl_lua_mbs_checksys(lua_State *L)
     if (!u->s) bl_lua_freed(L, 1, SYS);
     /* a force callback calling back into its own System (sys:run, sys:rigid, ...) would
      * re-enter or reallocate the core in the middle of a step */
-    if (u->busy) luaL_argerror(L, 1, "the system is running: its methods cannot be called from its own callbacks");
+    if (u->busy)
+        luaL_argerror(L, 1, "the system is running: its methods cannot be called from its own "
+                            "callbacks");
     return u;
 }
 
@@ -38,7 +40,9 @@ static int sys_gc(lua_State *L)
     lsys *u = luaL_checkudata(L, 1, SYS);
     /* only an explicit __gc from a callback can come here while running (the System is on the
      * stack of the running method, so the collector cannot) */
-    if (u->busy) return luaL_error(L, "ballast.System: cannot free a running system (from one of its own callbacks)");
+    if (u->busy)
+        return luaL_error(L, "ballast.System: cannot free a running system (from one of its own "
+                             "callbacks)");
     bl_mbs_free(&u->s);
     for (int i = 0; i < u->ncb; i++) {
         luaL_unref(L, LUA_REGISTRYINDEX, u->cb[i]->ref);
@@ -62,7 +66,9 @@ static int body_ref(lua_State *L, lsys *u, int idx, const char *fn, const char *
 {
     if (lua_type(L, idx) == LUA_TSTRING) {
         int b = bl_mbs_find_body(u->s, lua_tostring(L, idx));
-        if (b < 0) luaL_error(L, "%s: field '%s': no body named '%s'", fn, field, bl_lua_safe(L, lua_tostring(L, idx)));
+        if (b < 0)
+            luaL_error(L, "%s: field '%s': no body named '%s'", fn, field,
+                       bl_lua_safe(L, lua_tostring(L, idx)));
         return b;
     }
     if (!lua_isinteger(L, idx))

@@ -60,9 +60,11 @@ void bl_lua_sim_check_deps(lua_State *L, int simidx, const lsim *u)
         return;
     }
     lua_getfield(L, -1, "model");
-    if (u->model && bl_lua_checkmodel(L, -1) != u->model) luaL_error(L, "ballast.Simulation: its model was replaced");
+    if (u->model && bl_lua_checkmodel(L, -1) != u->model)
+        luaL_error(L, "ballast.Simulation: its model was replaced");
     lua_getfield(L, -2, "modes");
-    if (u->modes && bl_lua_checkmodes(L, -1) != u->modes) luaL_error(L, "ballast.Simulation: its modes were replaced");
+    if (u->modes && bl_lua_checkmodes(L, -1) != u->modes)
+        luaL_error(L, "ballast.Simulation: its modes were replaced");
     lua_pop(L, 3);
 }
 
