@@ -55,7 +55,9 @@ print("END " .. ballast.memory().count .. " " .. #h.t .. " " .. imp.nnodes)
 
 
 def run(d, n):
-    env = dict(os.environ, BALLAST_QUIET="1")
+    # one thread: the countdown is not atomic (ctx.h), so the N-th allocation is the same one
+    # in every run
+    env = dict(os.environ, BALLAST_QUIET="1", OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
     if n:
         env["BALLAST_FAIL_ALLOC"] = str(n)
     try:
