@@ -97,7 +97,7 @@ int bl_lua_model_named_field(lua_State *L, int idx, const char *fn, const char *
         return def;
     }
     int k = find(m, name);
-    if (k < 0) luaL_error(L, "%s: field '%s': unknown %s '%s'", fn, f, f, name);
+    if (k < 0) luaL_error(L, "%s: field '%s': unknown %s '%s'", fn, f, f, bl_lua_safe(L, name));
     return k;
 }
 
@@ -618,7 +618,7 @@ static int m_mass_of(lua_State *L)
     int p = -1;
     if (!lua_isnoneornil(L, 2)) {
         p = bl_model_find_part(m, luaL_checkstring(L, 2));
-        if (p < 0) luaL_error(L, "Model:mass_of: unknown part '%s'", lua_tostring(L, 2));
+        if (p < 0) luaL_error(L, "Model:mass_of: unknown part '%s'", bl_lua_safe(L, lua_tostring(L, 2)));
     }
     lua_pushnumber(L, bl_model_part_mass(m, p));
     return 1;

@@ -203,7 +203,7 @@ int bl_lua_model_stresses(lua_State *L)
         bl_lua_checkopts(L, 3, fn, keys);
         const char *pn = bl_lua_optstring_field(L, 3, fn, "part", NULL);
         if (pn && (part = bl_model_find_part(m, pn)) < 0)
-            luaL_error(L, "%s: field 'part': unknown part '%s'", fn, pn);
+            luaL_error(L, "%s: field 'part': unknown part '%s'", fn, bl_lua_safe(L, pn));
     }
     /* the result tables exist before the core recovery, filled without allocating after */
     lua_createtable(L, 0, 14);

@@ -154,7 +154,7 @@ int bl_lua_sim_opt_part(lua_State *L, int opt, const char *fn, const bl_model *m
     const char *pn = opt ? bl_lua_optstring_field(L, opt, fn, "part", NULL) : NULL;
     if (!pn) return -1;
     int p = bl_model_find_part(m, pn);
-    if (p < 0) luaL_error(L, "%s: field 'part': unknown part '%s'", fn, pn);
+    if (p < 0) luaL_error(L, "%s: field 'part': unknown part '%s'", fn, bl_lua_safe(L, pn));
     return p;
 }
 
@@ -174,7 +174,7 @@ int bl_lua_sim_read_stress_probe(lua_State *L, int t, const char *fn, bl_model *
     }
     p->part = bl_lua_optstring_field(L, t, fn, "part", NULL);
     if (p->part && bl_model_find_part(m, p->part) < 0)
-        luaL_error(L, "%s: field 'part': unknown part '%s'", fn, p->part);
+        luaL_error(L, "%s: field 'part': unknown part '%s'", fn, bl_lua_safe(L, p->part));
     p->total = bl_lua_optboolean_field(L, t, fn, "total", 0);
     lua_getfield(L, t, "field");
     int n = lua_istable(L, -1) ? (int)luaL_len(L, -1) : 1;

@@ -332,6 +332,9 @@ const char *bl_lua_optstring_field(lua_State *L, int idx, const char *fn, const 
     const char *v = def;
     if (t == LUA_TSTRING) v = lua_tostring(L, -1);
     else if (t != LUA_TNIL) bad_field(L, fn, field, "a string");
+    /* C sees a string up to its first NUL: "out.png\0x" would silently name another file */
+    if (t == LUA_TSTRING && strlen(v) != lua_rawlen(L, -1))
+        luaL_error(L, "%s: field '%s' contains a NUL byte", fn, field);
     lua_pop(L, 1); /* the string stays alive: it is referenced by the table */
     return v;
 }

@@ -152,7 +152,7 @@ local BAD = {
   { "1e300", 1e300 }, { "-1e300", -1e300 }, { "2^53", 2.0 ^ 53 }, { "2^31", 2 ^ 31 },
   { "2^32+1", 2 ^ 32 + 1 }, { "-2^31", -2 ^ 31 }, { "maxinteger", math.maxinteger },
   { "mininteger", math.mininteger }, { "1e-320", 1e-320 }, { "''", "" }, { "'x'", "x" },
-  { "'1'", "1" }, { "control bytes", "a\1b\27[31mc\255\0d" }, { "{}", {} }, { "{1,2,3}", { 1, 2, 3 } }, { "{x=1}", { x = 1 } },
+  { "'1'", "1" }, { "control bytes", "a\1b\27[31mc\255\0d" }, { "escape codes", "\27[2J\27[31mred\7" }, { "{}", {} }, { "{1,2,3}", { 1, 2, 3 } }, { "{x=1}", { x = 1 } },
   { "function", function() return 1 end }, { "erroring function", function() error("boom") end },
   { "Progress", Vprog }, { "Image", Vimg },
 }
