@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "assembly.h"
+#include "membudget.h"
 #include "progress.h"
 #include "sim_internal.h"
 
@@ -355,6 +356,18 @@ int bl_direct_run(bl_direct *d, const bl_sim_opts *o, double t_end)
                             "%.3g steps, more than %d in one run", t_end - d->t, o->dt, nd,
                             INT_MAX);
     long n = nd > 0 ? (long)nd : 0;
+    double bytes = (d->hist->nrow + nd / every + 2) * (d->hist->ncol + 1) * sizeof(double);
+    const char *src = NULL;
+    double budget = bl_mem_budget(&src);
+    if (bytes > budget) {   /* as bl_sim_run */
+        char need[32], have[32];
+        bl_mem_format(bytes, need, sizeof need);
+        bl_mem_format(budget, have, sizeof have);
+        return bl_ctx_error(d->ctx, BL_ENOMEM, "direct run: the history would take %s, more "
+                            "than the memory budget %s (%s): sample less often (every = a "
+                            "larger interval), shorten the run, or raise the budget", need, have,
+                            src ? src : "");
+    }
     bl_progress p;
     int quiet = d->ctx->quiet;
     if (o->quiet) d->ctx->quiet = 1;
