@@ -4,6 +4,7 @@
  * profile.c.
  */
 #include <ctype.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -90,6 +91,12 @@ static int set_key(reader *r, const char *key, const char *val, int line)
         if (end == val || *end)
             return bl_ctx_error(r->ctx, BL_EPARSE, "%s:%d: '%s' needs a number, found '%s'",
                                 r->path, line, key, val);
+        if (keys[i].i && !(x >= INT_MIN && x <= INT_MAX && x == floor(x)))
+            return bl_ctx_error(r->ctx, BL_EPARSE, "%s:%d: '%s' needs an integer, found '%s'",
+                                r->path, line, key, val);   /* (int) of 6e37 is undefined */
+        if (!keys[i].i && !isfinite(x))
+            return bl_ctx_error(r->ctx, BL_EPARSE, "%s:%d: '%s' needs a finite number, found "
+                                "'%s'", r->path, line, key, val);
         if (keys[i].d) *keys[i].d = x;
         else if (keys[i].i) *keys[i].i = (int)x;
         return BL_OK;

@@ -172,6 +172,15 @@ static void test_bad_files(bl_ctx *ctx)
     path = tmpfile_with("bad5.txt", "0 0\n1 0\n");
     ASSERT_TRUE(bl_profile_read(ctx, path, NULL, &p) == BL_EPARSE);
     ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "only 2");
+    /* an integer key far beyond int (found by the fuzzer: (int) of 6e37 is undefined) and a
+     * non-finite factor are refused with the line */
+    path = tmpfile_with("bad6.prw", "spline.begin\n mirror.z = 6e37\n point.begin\n 1 2\n");
+    ASSERT_TRUE(bl_profile_read(ctx, path, NULL, &p) == BL_EPARSE);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "bad6.prw:2");
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "needs an integer");
+    path = tmpfile_with("bad7.prw", "spline.begin\n units.len.f = inf\n point.begin\n 1 2\n");
+    ASSERT_TRUE(bl_profile_read(ctx, path, NULL, &p) == BL_EPARSE);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "needs a finite number");
     ASSERT_TRUE(bl_profile_read(ctx, "/nonexistent/x.prr", NULL, &p) == BL_EIO);
     ASSERT_TRUE(p == NULL);
     /* a good plain table in mm */
