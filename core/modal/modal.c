@@ -57,6 +57,7 @@ typedef struct lz {
     double *MVr;    /* n x b: M times the residual block */
     double *lres;   /* mmax: true residual of each V column when it was tested for locking */
     double *lG;     /* mmax x mmax: V^T M V entries (row <= column) of the tested columns */
+    int accept_op;  /* stagnation: lock on the operator test alone (purification follows) */
 } lz;
 
 static void lz_free(lz *z)
@@ -272,7 +273,7 @@ static int lz_true_check(lz *z, const double *td, int *nconv)
                 na += a * a;
             }
             z->lres[c0 + j] = na > 0 ? sqrt(nr / na) : sqrt(nr);
-            if (ok == j0 + j && nr <= z->rtol * z->rtol * na) ok++;
+            if (ok == j0 + j && (z->accept_op || nr <= z->rtol * z->rtol * na)) ok++;
         }
         cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, c0 + k, k, n, 1.0, z->V, n, w->Z, n,
                     0.0, z->lG + (size_t)c0 * m, m);
@@ -422,7 +423,7 @@ static void lz_sizes(const bl_modal_opts *o, int nev, int n, int *b, int *mmax)
 static int lz_run(lz *z, const bl_modal_opts *o, int nev, int start)
 {
     bl_progress pr;
-    int st, done = 0, maxr = o->maxrestart > 0 ? o->maxrestart : 200;
+    int st, done = 0, maxr = o->maxrestart > 0 ? o->maxrestart : 200, stall = 0;
     int keep_total = nev + (z->mmax - nev - z->b) / 2;
     double tol = o->tol > 0 ? o->tol : 1e-13;
     if (start && (st = lz_start(z)) != 0) return st;
@@ -449,9 +450,23 @@ static int lz_run(lz *z, const bl_modal_opts *o, int nev, int start)
                 return st;
             }
         }
+        int before = z->nlock;
         if ((st = lz_restart(z, nev, keep_total, tol, &done)) != 0) {
             bl_progress_end(&pr);
             return st;
+        }
+        /* stagnation: pairs pass the operator test (||Bc y|| at rounding level) but fail the
+         * true residual, restart after restart -- a K whose stiff directions amplify the
+         * vectors' rounding content (an Euler-Bernoulli beam of 240 elements: ||Kx - lambda
+         * Mx|| / ||Kx|| ~ 1e-5 with ||Bc y|| ~ 1e-22 theta_1).  More Krylov steps cannot
+         * help; purification (one Op application) does.  So after three restarts that lock
+         * nothing, with purification on, lock on the operator test alone: the purification
+         * then runs (the kept residuals exceed resid_tol) and the final residuals are
+         * measured on the purified pairs. */
+        stall = z->nlock > before ? 0 : stall + 1;
+        if (stall >= 3 && o->purify && !z->accept_op) {
+            z->accept_op = 1;
+            if (getenv("BL_MODAL_TRACE")) fprintf(stderr, "stagnation: locking on the operator test\n");
         }
     }
     bl_progress_update(&pr, z->nlock);

@@ -162,4 +162,25 @@ do   -- resource limit: the solve's memory is estimated before the factorization
   T.near(again.frequencies[1], modes.frequencies[1], 1e-12, "same modes after the refusal")
 end
 
+do   -- an Euler-Bernoulli cantilever (k = 0) of 240 elements takes the Lanczos path (1440 DOF):
+  -- its pairs pass the operator test but K's stiff axial directions keep the true residual
+  -- above the locking bound; the solver must detect the stagnation, lock on the operator
+  -- test and purify (it reported "only 0 of 9 modes converged after 200 restarts" before).
+  -- Reference: cantilever f_n = (beta_n L)^2 / (2 pi L^2) sqrt(EI / (rho A)).
+  local E, rho, b, h, Lc = 210e9, 7850, 0.05, 0.03, 2.0
+  local eb = ballast.model()
+  eb:material{ name = "steel", E = E, nu = 0.3, rho = rho }
+  eb:section{ name = "s", rectangle = { b, h }, k = 0 }
+  eb:beam{ from = {0, 0, 0}, to = {Lc, 0, 0}, n = 240, section = "s", material = "steel" }
+  eb:fix{ nodes = eb:select{ near = {0, 0, 0} }, dof = "all" }
+  local em = eb:modal{ count = 8, check = false }
+  local function fc(bl, I) return bl ^ 2 / (2 * math.pi * Lc ^ 2) * math.sqrt(E * I / (rho * b * h)) end
+  local Ithin, Iwide = b * h ^ 3 / 12, h * b ^ 3 / 12
+  T.check(em.stats.rhs > 0, "Lanczos path (not dense)")
+  T.near(em.frequencies[1], fc(1.875104, Ithin), 1e-3, "EB cantilever mode 1 (thin plane)")
+  T.near(em.frequencies[2], fc(1.875104, Iwide), 1e-3, "EB cantilever mode 1 (wide plane)")
+  T.near(em.frequencies[3], fc(4.694091, Ithin), 1e-3, "EB cantilever mode 2 (thin plane)")
+  T.check(em.orth_error < 1e-12, "orthogonal after purification")
+end
+
 T.done()
