@@ -434,20 +434,30 @@ static int lz_run(lz *z, const bl_modal_opts *o, int nev, int start)
             return bl_ctx_error(z->w->ctx, BL_WNOCONV, "modal: only %d of %d modes converged "
                                 "after %d restarts (tol %g)", z->nlock, nev, maxr, tol);
         }
-        /* expand until the basis is full; every second block, once half the cycle is done or
-         * the pairs still missing are few compared with what the last restart locked (pro
-         * rata of the cycle done), check whether a restart would already finish (lz_peek) */
-        int c0 = z->ncur, ready = 0, nb = 0;
+        /* expand until the basis is full; once half the cycle is done or the pairs still
+         * missing are few compared with what the last restart locked (pro rata of the cycle
+         * done), check whether a restart would already finish (lz_peek).  A peek costs
+         * O(na^3) whatever n, a block O(n): peek every `gap` blocks, gap >= 2 and at least
+         * the number of blocks one peek costs (measured: on 61 731 DOF the peeks cost 1 s and
+         * saved nothing, at 183 708 DOF they end the last cycle early) */
+        int c0 = z->ncur, ready = 0, nb = 0, gap = 2;
         while (!ready && z->ncur + z->b <= z->mmax) {
+            double tb = bl_time_now();
             if ((st = lz_expand(z)) != 0 || (st = bl_progress_update(&pr, z->nlock)) != 0) {
                 bl_progress_end(&pr);
                 return st;
             }
+            tb = bl_time_now() - tb;
             double f = (double)(z->ncur - c0) / (z->mmax - c0);
-            if (++nb % 2 == 0 && (f >= 0.5 || nev - z->nlock <= f * z->last_nconv) &&
-                (st = lz_peek(z, nev, tol, &ready)) != 0) {
-                bl_progress_end(&pr);
-                return st;
+            if (++nb % gap == 0 && (f >= 0.5 || nev - z->nlock <= f * z->last_nconv)) {
+                double tp = bl_time_now();
+                if ((st = lz_peek(z, nev, tol, &ready)) != 0) {
+                    bl_progress_end(&pr);
+                    return st;
+                }
+                tp = bl_time_now() - tp;
+                gap = tb > 0 && tp / tb > 2 ? (int)ceil(tp / tb) : 2;
+                nb = 0;
             }
         }
         int before = z->nlock;
