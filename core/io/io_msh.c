@@ -43,7 +43,7 @@ typedef struct mrd {
     bl_model *m;
     bl_ctx *ctx;
     const char *path;
-    char *buf, *pos;
+    char *buf, *pos, *end;          /* end: the terminating NUL of buf */
     int line, tline;                /* current line, line of the last token */
     int hex_variant;
     mgroup *grp;
@@ -222,6 +222,12 @@ static int read_entity(mrd *r, int dim)
         if ((st = get_double(r, dim ? "a bounding-box coordinate" : "a point coordinate", &x)))
             return st;
     if ((st = get_count(r, "the number of physical tags", &np))) return st;
+    /* each tag takes at least two characters of the rest of the file: a larger count is a
+     * corrupt file, refused before the array is sized by it (fuzz_msh: a count of 2^31 - 1
+     * asked for 8 GB) */
+    if (np > (r->end - r->pos) / 2)
+        return merr(r, BL_EPARSE, "$Entities: %d physical tags announced but the file has only "
+                    "%ld bytes left", np, (long)(r->end - r->pos));
     if ((st = bl_grow(r->ctx, (void **)&r->ent, &r->cap_ent, r->nent + 1, sizeof(ment),
                       "entities")) ||
         (st = bl_grow(r->ctx, (void **)&r->phys, &r->cap_phys, r->nphys + np, sizeof(int),
@@ -592,6 +598,7 @@ int bl_io_read_msh(bl_model *m, const char *path, int hex_variant)
     int st = bl_io_read_text(m->ctx, path, &r.buf);
     if (st) return st;
     r.pos = r.buf;
+    r.end = r.buf ? r.buf + strlen(r.buf) : NULL;
     st = parse(&r);
     if (!st) st = put_sets(&r);
     bl_ctx_stat_set(r.ctx, "io.msh_skipped_elements", r.skipped_el);

@@ -182,6 +182,10 @@ static void test_errors(void)
                  BL_EPARSE, 6, "expected a quoted name after '3 1', found 'Ballast'");
     expect_error("bad_dup.msh", FMT "$Nodes\n1 2 1 2\n3 1 0 2\n1\n1\n0 0 0\n1 0 0\n$EndNodes\n",
                  BL_EPARSE, 10, "node 1 is defined twice");
+    /* fuzz_msh (long run): a point entity announcing 2^31 - 1 physical tags sized an 8 GB
+     * array before reading them; refused by the bytes left */
+    expect_error("bad_nphys.msh", FMT "$Entities\n1 0 0 0\n1 0 0 0 2147483647 1\n$EndEntities\n",
+                 BL_EPARSE, 6, "2147483647 physical tags announced but the file has only");
     bl_model *m = bl_model_new(ctx);
     ASSERT_EQ_INT(bl_io_read_msh(m, BL_TEST_TMP "/no_such.msh", 0), BL_EIO);
     ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "cannot open");
