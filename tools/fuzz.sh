@@ -24,7 +24,7 @@ for src in "$here"/tests/fuzz/fuzz_*.c; do
   mkdir -p "$work"
   echo "fuzz.sh: $name for $secs s"
   (cd "$b" && "./$name" -seed=1 -max_total_time="$secs" -rss_limit_mb=4096 -max_len=65536 "$work" "$corpus" $extra) \
-    > "$b/$name.log" 2>&1 || { status=1; grep -E "ERROR|SUMMARY" "$b/$name.log" | head -5 >&2; }
-  grep -E "^Done" "$b/$name.log" || true
+    > "$b/$name.log" 2>&1 || { status=1; grep -aE "ERROR|SUMMARY" "$b/$name.log" | head -5 >&2; }
+  grep -aE "^Done" "$b/$name.log" || true   # -a: a log may quote binary input bytes
 done
 exit $status
