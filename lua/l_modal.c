@@ -33,7 +33,7 @@ const char *const bl_lua_dof_names[] = {"ux", "uy", "uz", "rx", "ry", "rz", NULL
 static lmodes *checkmodes(lua_State *L, int idx)
 {
     lmodes *u = luaL_checkudata(L, idx, MODES_T);
-    if (!u->m) luaL_error(L, "ballast.Modes: empty modes object");
+    if (!u->m) bl_lua_freed(L, idx, MODES_T);
     return u;
 }
 
@@ -93,14 +93,20 @@ static int *node_list(lua_State *L, int idx, const char *fn, int nnodes, int *n)
         lua_pushvalue(L, idx);
         lua_call(L, 1, 1);
     } else {
-        luaL_checktype(L, idx, LUA_TTABLE);
+        if (!lua_istable(L, idx))
+            luaL_error(L, "%s: expected a node Selection or a list of node numbers, got %s", fn,
+                       luaL_typename(L, idx));
         lua_pushvalue(L, idx);
     }
     int k = (int)luaL_len(L, -1);
     int *v = lua_newuserdatauv(L, sizeof(int) * (size_t)(k > 0 ? k : 1), 0);
     for (int i = 0; i < k; i++) {
         lua_geti(L, -2, i + 1);
-        lua_Integer x = lua_tointeger(L, -1);
+        int isint;
+        lua_Integer x = lua_tointegerx(L, -1, &isint);
+        if (!isint)
+            luaL_error(L, "%s: entry %d must be a node number (an integer), got %s", fn, i + 1,
+                       luaL_typename(L, -1));
         lua_pop(L, 1);
         if (x < 1 || x > nnodes)
             luaL_error(L, "%s: node %d (entry %d) out of range 1..%d", fn, (int)x, i + 1, nnodes);
@@ -118,11 +124,13 @@ static void enrich_parse(lua_State *L, int idx, int nnodes, int **nodes, int *nn
 {
     const char *fn = "Model:modal";
     static const char *const keys[] = {"nodes", "dofs", NULL};
-    bl_lua_checkopts(L, idx, fn, keys);
+    bl_lua_checkopts(L, idx, "Model:modal enrich", keys);
     *dmask = 0;
     if (lua_getfield(L, idx, "dofs") == LUA_TNIL) *dmask = 4;   /* default: uz */
     else {
-        luaL_checktype(L, -1, LUA_TTABLE);
+        if (!lua_istable(L, -1))
+            luaL_error(L, "%s: field 'enrich.dofs' must be a list of DOF names, got %s", fn,
+                       luaL_typename(L, -1));
         for (int i = 1; i <= (int)luaL_len(L, -1); i++) {
             lua_geti(L, -1, i);
             *dmask |= 1 << bl_lua_checkenum(L, -1, fn, "enrich.dofs entry", bl_lua_dof_names);
@@ -144,20 +152,16 @@ static void modal_opts(lua_State *L, bl_modal_opts *o)
     lua_pop(L, 1);
     o->count = (int)bl_lua_optinteger_field(L, 2, fn, "count", 0);
     if (lua_getfield(L, 2, "range") != LUA_TNIL) {
-        luaL_checktype(L, -1, LUA_TTABLE);
-        lua_geti(L, -1, 1);
-        lua_geti(L, -2, 2);
-        o->fmin = luaL_checknumber(L, -2);
-        o->fmax = luaL_checknumber(L, -1);
-        lua_pop(L, 2);
+        double r[2];
+        bl_lua_checkvec(L, -1, fn, "field 'range'", 2, r);   /* {f1, f2} [Hz], finite */
+        o->fmin = r[0];
+        o->fmax = r[1];
         if (has_count) luaL_error(L, "%s: give count or range, not both", fn);
     } else if (!has_count) o->count = 10;
     lua_pop(L, 1);
-    if (lua_getfield(L, 2, "shift") != LUA_TNIL) {
-        o->shift_set = 1;
-        o->shift = luaL_checknumber(L, -1);
-    }
+    if (lua_getfield(L, 2, "shift") != LUA_TNIL) o->shift_set = 1;
     lua_pop(L, 1);
+    if (o->shift_set) o->shift = bl_lua_optfinite_field(L, 2, fn, "shift", 0);
     o->block = (int)bl_lua_optinteger_field(L, 2, fn, "block", 0);
     o->tol = bl_lua_optnumber_field(L, 2, fn, "tol", o->tol);
     o->sturm = bl_lua_optboolean_field(L, 2, fn, "sturm", 1);
@@ -185,6 +189,10 @@ static void damping_parse(lua_State *L, bl_modal_run_opts *o)
         o->alpha = bl_lua_checknumber_field(L, -1, "Model:modal damping", "alpha");
         o->beta = bl_lua_optnumber_field(L, -1, "Model:modal damping", "beta", 0);
     } else if (t == LUA_TTABLE) {
+        lua_pop(L, 1);
+        if (lua_getfield(L, -1, "beta") != LUA_TNIL)
+            luaL_error(L, "Model:modal: field 'damping' has beta but no alpha: give both "
+                       "{alpha =, beta =} (Rayleigh) or a list {zeta1, zeta2, ...}");
         lua_pop(L, 1);
         o->damping = BL_MODAL_DAMP_PERMODE;
         o->z = bl_lua_checkarray(L, -1, "Model:modal", "field 'damping'", 0, &o->nz);
@@ -516,14 +524,21 @@ static int modes_write_vtu(lua_State *L)
         bl_lua_checkopts(L, 4, fn, keys);
         binary = bl_lua_optboolean_field(L, 4, fn, "binary", 1);
         if (lua_getfield(L, 4, "modes") != LUA_TNIL) {
-            luaL_checktype(L, -1, LUA_TTABLE);
+            if (!lua_istable(L, -1))
+                luaL_error(L, "%s: field 'modes' must be a list of mode numbers, got %s", fn,
+                           luaL_typename(L, -1));
             nsel = (int)luaL_len(L, -1);
             if (nsel > 64) luaL_error(L, "%s: at most 64 modes per file", fn);
             for (int i = 0; i < nsel; i++) {
                 lua_geti(L, -1, i + 1);
-                int j = (int)luaL_checkinteger(L, -1);
-                if (j < 1 || j > u->m->ncols)
-                    luaL_error(L, "%s: mode %d out of range 1..%d", fn, j, u->m->ncols);
+                int isint;
+                lua_Integer jj = lua_tointegerx(L, -1, &isint);
+                if (!isint)
+                    luaL_error(L, "%s: field 'modes'[%d] must be a mode number (an integer)", fn,
+                               i + 1);
+                if (jj < 1 || jj > u->m->ncols)
+                    bl_lua_errorf(L, "%s: mode %lld out of range 1..%d", fn, (long long)jj, u->m->ncols);
+                int j = (int)jj;
                 sel[i] = j - 1;
                 lua_pop(L, 1);
             }
@@ -562,6 +577,8 @@ static int modes_write_vtu(lua_State *L)
 
 static int modes_index(lua_State *L)
 {
+    luaL_checkudata(L, 1, MODES_T);
+    if (bl_lua_index_method(L, MODES_T)) return 1; /* a freed object's methods say "freed" */
     lmodes *u = checkmodes(L, 1);
     const char *k = luaL_checkstring(L, 2);
     bl_modes *m = u->m;

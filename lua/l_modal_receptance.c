@@ -74,6 +74,7 @@ int bl_lua_modes_receptance(lua_State *L)
     if (!node_field(L, fn, "response", &resp)) resp = node;
     int dr = bl_lua_optenum_field(L, 2, fn, "response_dof", bl_lua_dof_names, de);
     const char *out = bl_lua_optstring_field(L, 2, fn, "out", NULL);
+    if (out && !*out) return luaL_error(L, "%s: field 'out' is an empty file name", fn);
     const char *title = bl_lua_optstring_field(L, 2, fn, "title", NULL);
     int re_row = bl_lua_modes_row(L, 1, fn, "node", node, de);
     int rr_row = bl_lua_modes_row(L, 1, fn, "response", resp, dr);

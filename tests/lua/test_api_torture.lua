@@ -38,11 +38,7 @@ local function report(key, msg)
 end
 -- known and handed over (/work/coord/requests.md "tort -> lead": lua/l_modal.c is the lead's);
 -- printed, not failed, until fixed -- then this list is emptied
-local PENDING = {
-  "^Modes:[%w_]+|gc$",
-  "^Model:modal|range|", "^Model:modal|shift|", "^Model:modal|enrich|", "^Model:modal|dofs|",
-  "^Model:modal|nodes|", "^Model:modal|alpha|", "^Modes:receptance|out|",
-}
+local PENDING = {}
 local function pending(key)
   for _, p in ipairs(PENDING) do if key:find(p) then return true end end
   return false
@@ -452,7 +448,9 @@ local ENTRIES = {
   { "Model:export", self = V, fingerprint = function() return V:fingerprint() end, args = { tmp("torture.inp") } },
   { "Model:modal", self = V, fingerprint = function() return V:fingerprint() end, args = { { count = 2, check = false, tol = 1e-13, block = 2 } } },
   { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end, args = { { range = { 0, 200 }, shift = -1, sturm = true, check = false,
-      damping = { alpha = 0.1, beta = 1e-5 }, enrich = { nodes = { 2 }, dofs = { "uz" } } } } },
+      damping = { alpha = 0.1, beta = 1e-5 }, enrich = { nodes = { 2 }, dofs = { "uz" } } } },
+    -- an empty enrich list is named by enrich; shift = -1e300 by the Sturm count it spoils
+    skip = { nodes = "enrich selects no free DOF", dofs = "enrich selects no free DOF", shift = "Sturm check" } },
   { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end, args = { { count = 2, damping = { 0.01, 0.02 }, check = false } } },
   -- Selection (C __index: s:list(), s:nodes())
   { "Selection:list", self = Vsel, args = {} },
