@@ -7,7 +7,7 @@ script leave the process clean with the partial results kept (issue 18; lua/main
    row per sample up to the stop (its last time is the stop time), no temporary file left;
 2. SIGTERM during the first of two runs: the first keeps its history (written), the second
    stops at once (SIGTERM is sticky), the process exits with 143 and says "terminated";
-3. SIGINT during a long modal solve: "interrupted by user during modal..." and status 130,
+3. SIGINT during a long modal solve: "interrupted by user" in Model:modal, status 130,
    no modes file and no temporary file;
 4. SIGTERM while a script writes the same CSV file again and again: no temporary file is
    left and the file is complete (every row has every column) -- a kill in the middle of a
@@ -195,7 +195,9 @@ with tempfile.TemporaryDirectory() as d:
     p.send_signal(signal.SIGINT)
     out, err = finish(p)
     check(p.returncode == 130, f"SIGINT in the modal solve: status 130 (got {p.returncode})")
-    check("interrupted by user during modal" in err, f"the solve names where it stopped "
+    # "during modal: ..." when the solver's poll saw it first; the runner's own message when
+    # the signal came between two core calls inside Model:modal (a loaded machine)
+    check("interrupted by user" in err and "modal" in err, f"the interruption names the solve "
           f"({err[-300:]!r})")
     check("SAVED" not in out and not os.path.exists(os.path.join(d, "basis.modes")),
           "no modes file from an interrupted solve")
