@@ -26,10 +26,6 @@ function(bl_layer name)
 endfunction()
 
 bl_layer(fe      blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
-# POSIX threads: the threaded sparse block product (core/fe/spmm.c) of the modal solver;
-# cholmod_sdmult is single-threaded.
-find_package(Threads REQUIRED)
-target_link_libraries(blfe PUBLIC Threads::Threads)
 bl_layer(io      blfe blbase)
 bl_layer(modal   blfe blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(contact blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS)

@@ -32,9 +32,15 @@ int bl_png_write(bl_ctx *ctx, const bl_image *img, const char *path)
     /* faster filtering/compression: a little larger files, several times faster to write */
     pi.flags |= PNG_IMAGE_FLAG_FAST;
 #endif
+    errno = 0;
     int ok = png_image_write_to_stdio(&pi, f, 0, img->px, 3 * img->w, NULL);
-    char why[256];
-    snprintf(why, sizeof why, "%s", ok ? "" : pi.message);
+    int err = errno;
+    char why[320];
+    /* libpng says only "Write Error" when fwrite fails: give the system's reason (a full
+     * disk: "No space left on device") with it */
+    if (!ok && err && ferror(f))
+        snprintf(why, sizeof why, "%s (libpng: %s)", strerror(err), pi.message);
+    else snprintf(why, sizeof why, "%s", ok ? "" : pi.message);
     png_image_free(&pi);
     if (!ok) {
         bl_out_close(o, 0);

@@ -25,7 +25,6 @@
 
 #include "modal_internal.h"
 #include "progress.h"
-#include "spmm.h"
 
 void bl_modal_opts_default(bl_modal_opts *o)
 {
@@ -840,7 +839,7 @@ int bl_modal_solve(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, cholmod_s
     if (st) return st;
     if (!stats) stats = &local;
     memset(stats, 0, sizeof *stats);
-    stats->threads = bl_spmm_threads();
+    stats->threads = openblas_get_num_threads();
     double t0 = bl_time_now();
     bl_modal_work_init(&w, ctx, cc, (int)K->nrow, o->shift_set ? o->shift : 0.0, stats);
     w.K = K;

@@ -64,7 +64,7 @@ typedef struct bl_modal_stats {
     double t_mmul;        /* sparse products with M and K inside the iteration [s] */
     int nsolve_cols;      /* right-hand sides solved */
     int nmmul_cols;       /* columns multiplied by M or K (sparse products) */
-    int threads;          /* threads of the BLAS and of the sparse products */
+    int threads;          /* OpenBLAS threads (factorization, solves, dense products) */
     int nsturm;           /* inertia factorizations (LDL^T of K - s M) made */
     int nrestart;         /* thick restarts */
     int purified;         /* 1 if the purification step ran */

@@ -23,8 +23,6 @@ typedef struct bl_modal_work {
     double *Z;               /* n x zcols scratch (M X, Gram products) */
     int zcols;
     cholmod_dense *X, *Y, *E; /* cholmod_solve2 workspaces (owned) */
-    double *sw;              /* bl_spmm_sym workspace (owned), swn doubles */
-    size_t swn;
     uint64_t rng;            /* xorshift64* state: reproducible start blocks */
     double range_s;          /* range mode: (2 pi fmax)^2 and the number of eigenvalues */
     int range_n;             /*   below it by inertia (-1: not a range solve) */

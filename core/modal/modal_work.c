@@ -15,7 +15,6 @@
 #include "assembly.h"
 #include "membudget.h"
 #include "progress.h"
-#include "spmm.h"
 
 void bl_modal_work_init(bl_modal_work *w, bl_ctx *ctx, cholmod_common *cc, int n, double sigma,
                         bl_modal_stats *stats)
@@ -37,9 +36,6 @@ void bl_modal_work_free(bl_modal_work *w)
     if (w->Y) cholmod_free_dense(&w->Y, w->cc);
     if (w->E) cholmod_free_dense(&w->E, w->cc);
     bl_free(w->ctx, w->Z);
-    bl_free(w->ctx, w->sw);
-    w->sw = NULL;
-    w->swn = 0;
     w->Z = NULL;
     w->zcols = 0;
 }
@@ -171,29 +167,18 @@ static void dwrap(cholmod_dense *d, double *x, size_t nrow, size_t ncol)
 
 int bl_modal_mmul(bl_modal_work *w, cholmod_sparse *A, const double *X, double *Y, int k)
 {
+    /* cholmod_sdmult, single-threaded: a threaded row-major kernel (both triangles per
+     * stored entry, one thread per column panel) measured slower on the 2-core build
+     * machine even when quiet -- products 1.79 s vs 1.01 s at 37 908 DOF, 6.56 s vs ~4.5 s at
+     * 61 731 DOF -- so it was removed (docs/theory/modal.md §3) */
+    cholmod_dense xd, yd;
+    double one[2] = {1, 0}, zero[2] = {0, 0};
     double t0 = bl_time_now();
-    /* several threads: the threaded kernel (spmm.h); one thread: cholmod_sdmult, which is
-     * faster single-threaded (it needs no row-major copies; docs/theory/modal.md §9) */
-    if (k > 1 && bl_spmm_threads() > 1 && A->stype != 0 && A->itype == CHOLMOD_INT &&
-        A->xtype == CHOLMOD_REAL && A->dtype == CHOLMOD_DOUBLE && A->packed &&
-        (int)A->nrow == w->n) {
-        size_t need = bl_spmm_work_size(w->n, k);
-        if (need > w->swn) {
-            double *s = bl_realloc(w->ctx, w->sw, sizeof(double) * need);
-            if (!s) return BL_ENOMEM;
-            w->sw = s;
-            w->swn = need;
-        }
-        bl_spmm_sym(A, X, Y, k, w->sw);
-    } else {
-        cholmod_dense xd, yd;
-        double one[2] = {1, 0}, zero[2] = {0, 0};
-        dwrap(&xd, (double *)X, (size_t)w->n, (size_t)k);
-        dwrap(&yd, Y, (size_t)w->n, (size_t)k);
-        if (!cholmod_sdmult(A, 0, one, zero, &xd, &yd, w->cc))
-            return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: sparse product failed: %s",
-                                bl_cholmod_why(w->cc));
-    }
+    dwrap(&xd, (double *)X, (size_t)w->n, (size_t)k);
+    dwrap(&yd, Y, (size_t)w->n, (size_t)k);
+    if (!cholmod_sdmult(A, 0, one, zero, &xd, &yd, w->cc))
+        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: sparse product failed: %s",
+                            bl_cholmod_why(w->cc));
     w->stats->t_mmul += bl_time_now() - t0;
     w->stats->nmmul_cols += k;
     return BL_OK;

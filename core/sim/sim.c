@@ -473,6 +473,7 @@ static int statics(bl_sim *s)
     }
     double *y = s->mbs->y, *qt = (double *)bl_sim_q(s, NULL);
     int maxit = s->ne ? 100 : 1;
+    double dq_prev = INFINITY;
     for (int it = 0; it < maxit && !st; it++) {
         memcpy(Q, Q0, (size_t)n * sizeof(double));
         for (int i = 0; i < s->ne && !st; i++)
@@ -494,7 +495,12 @@ static int statics(bl_sim *s)
             dq = fmax(dq, fabs(qn - q[k])), qq = fmax(qq, fabs(qn));
             q[k] = qn;
         }
-        if (!s->ne || dq <= 1e-12 * qq) break;   /* linear: one solve without elements */
+        /* converged; or stagnated at round-off: the change no longer decreases but is below
+         * 1e-9 of q (the iteration then cycles in its last bits: 9.25e-15 of 9.24e-3 on the
+         * 5-sleeper track, found by the API torture test) */
+        if (!s->ne || dq <= 1e-12 * qq || (it > 0 && dq >= 0.5 * dq_prev && dq <= 1e-9 * qq))
+            break;   /* (linear: one solve without elements) */
+        dq_prev = dq;
         if (it == maxit - 1)
             st = bl_ctx_error(s->ctx, BL_EDIVERGE, "static start: no fixed point after %d "
                               "iterations (change %g of %g)", maxit, dq, qq);

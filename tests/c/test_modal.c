@@ -261,13 +261,12 @@ static void test_range_inertia(void)
     trip_free(&tm);
 }
 
-/* One thread or two (OpenBLAS in the factorization, solves and Gram-Schmidt, and as many
- * POSIX threads in the sparse products): the same modes -- eigenvalues to rounding, eigenvectors equal up to
+/* One thread or two (OpenBLAS in the factorization, solves, Gram-Schmidt and Rayleigh-Ritz): the same modes -- eigenvalues to rounding, eigenvectors equal up to
  * sign, the same Sturm count. */
 static void test_threads(void)
 {
     trip tk, tm;
-    rod1d(20000, 0, 0, &tk, &tm);   /* distinct eigenvalues; big enough for threads */
+    rod1d(20000, 0, 0, &tk, &tm);   /* distinct eigenvalues, blocks big enough to split */
     cholmod_sparse *K = trip_to_sparse(&tk, &cc), *M = trip_to_sparse(&tm, &cc);
     bl_modes *m[2] = {NULL, NULL};
     bl_modal_stats s[2];

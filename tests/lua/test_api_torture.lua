@@ -393,7 +393,7 @@ local ENTRIES = {
   { "ballast.simulation", args = { ws_args() }, short = true, loose = { layout = true },
     -- without an axle load the static start does not converge: a core bug, requests.md
     -- and a huge one puts the wheel off the rails (a physical answer)
-    skip = { axle_load = "static start: no fixed point|off the rails", x0 = "static start: no fixed point|outside the right rail" } },
+    skip = { axle_load = "off the rails", x0 = "outside the right rail" } },
   -- ballast.contact.*
   { "ballast.contact.kalker", args = { { g = 1, nu = 0.25 } } },
   { "ballast.contact.hertz", args = { { N = 1e5, E = 2.1e11, nu = 0.3, R1x = 0.46, R1y = 0.3 } },
