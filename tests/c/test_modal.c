@@ -328,10 +328,11 @@ static void test_enrich_figures(void)
     ASSERT_EQ_INT(st.purified, 0);   /* the kept-figures path is the one under test */
     if (m) {
         ASSERT_EQ_INT(m->nenrich, 3);
-        double r0[16], o0 = m->orth_err;
-        for (int j = 0; j < m->ncols; j++) r0[j] = m->resid[j];
+        double *r0 = malloc(sizeof(double) * (size_t)m->ncols), o0 = m->orth_err;
+        for (int j = 0; j < m->ncols; j++) r0[j] = m->resid[j];   /* a cluster may add modes */
         ASSERT_EQ_INT(bl_modal_residuals(ctx, &cc, K, M, m), 0);
         for (int j = 0; j < m->ncols; j++) ASSERT_NEAR(r0[j], m->resid[j], 1e-3);
+        free(r0);
         ASSERT_TRUE(isfinite(o0) && o0 <= 1e-10);
         ASSERT_NEAR(o0, m->orth_err, 1e-3);
     }
