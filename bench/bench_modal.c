@@ -209,8 +209,7 @@ int main(int argc, char **argv)
     printf("  peak RSS %.1f MB\n", peak_rss_kb() / 1024.0);
     printf("BENCH ballast %.3f %.1f %.3e %.3f\n", s.t_total, peak_rss_kb() / 1024.0, rmax, cpu);
     if (want_floor) {
-        int nv = nmodes + 9, b = block > 0 ? block : nv >= 128 ? 16 : nv >= 32 ? 8 : 4; /* lz_sizes */
-        double fl = floor_time(a->K, &a->cc, nmodes, b);
+        double fl = floor_time(a->K, &a->cc, nmodes, s.block > 0 ? s.block : 16);
         printf("BENCH floor %.3f %.2f\n", fl, s.t_total / fl);
         printf("  ballast total / floor = %.2f (target <= 2)\n", s.t_total / fl);
     }

@@ -582,6 +582,7 @@ static int modal_lanczos(bl_modal_work *w, const bl_modal_opts *o, int count, in
     if (z.mmax < nev + z.b)
         return bl_ctx_error(w->ctx, BL_EINVAL, "modal: %d modes need a basis larger than the %d "
                             "DOF allow; use fewer modes", nev, w->n);
+    w->stats->block = z.b;
     int st = lz_alloc(&z), open = 0;
     if (!st && (st = bl_modal_work_block(w, z.b)) == 0) st = lz_run(&z, o, nev, 1);
     for (int ext = 0; !st && (open = lz_cluster_open(&z, count)) > 0 && ext < 8; ext++) {

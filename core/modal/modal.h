@@ -66,6 +66,7 @@ typedef struct bl_modal_stats {
     int nmmul_cols;       /* columns multiplied by M or K (sparse products) */
     int threads;          /* OpenBLAS threads (factorization, solves, dense products) */
     int nsturm;           /* inertia factorizations (LDL^T of K - s M) made */
+    int block;            /* Lanczos block size (0: dense path) */
     int nrestart;         /* thick restarts */
     int purified;         /* 1 if the purification step ran */
     int nreorth;          /* blocks that needed a second Gram-Schmidt pass */

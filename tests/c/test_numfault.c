@@ -24,6 +24,7 @@
 #include <string.h>
 
 #include "bl_test.h"
+#include "test_slab_model.h"
 #include "assembly.h"
 #include "element.h"
 #include "membudget.h"
@@ -36,30 +37,8 @@
 /* a hex block on a fixed base, a beam on it, springs and a point mass */
 static bl_model *model(bl_ctx *ctx)
 {
-    bl_model *m = bl_model_new(ctx);
-    bl_material mat = {.E = 30e9, .nu = 0.2, .rho = 2400};
-    snprintf(mat.name, sizeof mat.name, "concrete");
-    bl_section sec;
-    memset(&sec, 0, sizeof sec);
-    bl_section_rectangle(0.2, 0.2, &sec);
-    snprintf(sec.name, sizeof sec.name, "sq");
-    int im = bl_model_add_material(m, &mat), is = bl_model_add_section(m, &sec);
-    int ip = bl_model_add_part(m, "slab", BL_HEX_FULL);
-    bl_block_opts o;
-    memset(&o, 0, sizeof o);
-    const double c[8][3] = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0},
-                            {0, 0, 0.5}, {2, 0, 0.5}, {2, 1, 0.5}, {0, 1, 0.5}};
-    memcpy(o.corner, c, sizeof c);
-    o.n[0] = 2, o.n[1] = 2, o.n[2] = 1, o.mat = im, o.part = ip, o.variant = -1;
-    int first = 0, *nodes = NULL, nn = 0;
-    bl_mesh_block(m, &o, &first, &nodes, &nn);
-    for (int i = 0; i < nn; i++)
-        if (m->x[3 * nodes[i] + 2] < 1e-9) bl_model_fix(m, nodes[i], 7u, NULL);
-    bl_free(ctx, nodes);
-    nodes = NULL;
-    double pts[6] = {0, 0.5, 0.5, 2, 0.5, 0.5};
-    bl_mesh_beam(m, pts, 2, 2, im, is, ip, &first, &nodes, &nn);
-    for (int i = 0; i < nn; i++) bl_mesh_spring(m, nodes[i], -1, BL_DIR_Y, 1e7, 1e3, ip);
+    int *nodes = NULL, nn = 0, ip = 0;   /* ip: the slab model's only part */
+    bl_model *m = test_slab_model(ctx, 2, 2, 1, 2, 0, 0, &nodes, &nn);
     bl_mesh_mass(m, nodes[1], 50, ip);
     double f[6] = {0, 0, -1e5, 0, 0, 0};
     bl_model_add_load(m, nodes[1], f);
