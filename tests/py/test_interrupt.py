@@ -76,7 +76,8 @@ m:beam{ from = {0, 0, 0}, to = {100, 0, 0}, n = 4000, section = "sq", material =
 m:fix{ nodes = m:select{ near = {0, 0, 0} }, dof = "ux,uy,uz,rx" }
 m:fix{ nodes = m:select{ near = {100, 0, 0} }, dof = "uy,uz,rx" }
 print("SOLVING"); io.stdout:flush()
-local modes = m:modal{ count = 100 }
+local modes = m:modal{ count = 300 }   -- ~8 s under ASan: the signal at 2 s lands inside it
+                                        -- (count = 100 took < 2 s there: the test flaked)
 modes:save("basis.modes")
 print("SAVED")
 """
