@@ -7,7 +7,8 @@
 #   base    core/*.c        ctx, progress, vec3, shared helpers        (nothing)
 #   fe      core/fe/        model, mesher, elements, assembly, statics base
 #   io      core/io/        .inp / .msh readers, .inp / .vtu writers   base fe
-#   modal   core/modal/     modal solver, Sturm check, modal basis     base fe
+#   par     core/par/       MPI process group (rank, gathers, PETSc)   base
+#   modal   core/modal/     modal solver, Sturm check, modal basis     base fe par
 #   contact core/contact/   profiles, Hertz, creep, ECFA, rail curve   base
 #   mbs     core/mbs/       rigid/FFR bodies, joints, forces, ODE      base
 #   sim     core/sim/       coupled runs (FE-side basis -> dynamics)   all of the above
@@ -27,7 +28,30 @@ endfunction()
 
 bl_layer(fe      blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(io      blfe blbase)
-bl_layer(modal   blfe blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+
+# MPI + PETSc + SLEPc (Debian petsc-dev, slepc-dev, built with Open MPI and MUMPS): the
+# distributed modal backend (core/modal/modal_slepc.c) and the MPI process group that
+# ballast.study spreads its cases over (core/par/).  Enabled when found (BL_MPI=OFF to
+# build without); the build says which.  Installed by tools/setup.sh.
+option(BL_MPI "build the MPI/PETSc/SLEPc backend when PETSc and SLEPc are found" ON)
+set(BL_HAVE_MPI OFF)
+if(BL_MPI)
+  pkg_check_modules(SLEPC IMPORTED_TARGET slepc)
+  find_package(MPI COMPONENTS C)
+  if(SLEPC_FOUND AND MPI_C_FOUND)
+    set(BL_HAVE_MPI ON)
+  endif()
+endif()
+if(BL_HAVE_MPI)
+  message(STATUS "ballast: MPI backend ON (SLEPc ${SLEPC_VERSION}, MPI ${MPI_C_VERSION}): "
+                 "model:modal{backend = \"slepc\"}, ballast.study over mpirun ranks")
+  bl_layer(par blbase PkgConfig::SLEPC MPI::MPI_C)
+  target_compile_definitions(blpar PUBLIC BL_HAVE_MPI)
+else()
+  message(STATUS "ballast: MPI backend OFF (petsc-dev/slepc-dev/MPI not found or BL_MPI=OFF)")
+  bl_layer(par blbase)
+endif()
+bl_layer(modal   blpar blfe blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(contact blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(mbs     blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(sim     blmbs blcontact blmodal blio blfe blbase)
@@ -39,12 +63,18 @@ bl_layer(post    blmodal blio blfe blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS
 # MUMPS (sequential) gives the inertia of the indefinite K - s M for the Sturm completeness
 # check of the modal solver: it pivots (1x1/2x2) and is BLAS-3, where CHOLMOD's simplicial
 # LDL' is unpivoted and ~15x slower.  Installed by tools/setup.sh (libmumps-seq-dev).
-find_library(DMUMPS_SEQ_LIBRARY dmumps_seq REQUIRED)
+# An MPI build links MUMPS's parallel library instead (libmumps-dev, a PETSc dependency):
+# the sequential one defines MPI stubs that would clash with the real MPI.
+if(BL_HAVE_MPI)
+  find_library(DMUMPS_LIBRARY dmumps REQUIRED)
+else()
+  find_library(DMUMPS_LIBRARY dmumps_seq REQUIRED)
+endif()
 find_path(DMUMPS_INCLUDE_DIR dmumps_c.h REQUIRED)
 target_include_directories(blmodal PRIVATE ${DMUMPS_INCLUDE_DIR})
 target_compile_definitions(blmodal PRIVATE BL_HAVE_MUMPS)
-target_link_libraries(blmodal PUBLIC ${DMUMPS_SEQ_LIBRARY})
+target_link_libraries(blmodal PUBLIC ${DMUMPS_LIBRARY})
 
 # The whole kernel, for the renderer, the bindings, the tests and the benchmarks.
 add_library(blcore INTERFACE)
-target_link_libraries(blcore INTERFACE blpost blsim blio blmodal blcontact blmbs blfe blbase)
+target_link_libraries(blcore INTERFACE blpost blsim blio blmodal blpar blcontact blmbs blfe blbase)

@@ -161,6 +161,7 @@ struct bl_profile *bl_lua_checkprofile(lua_State *L, int idx);
 void bl_lua_open_sim(lua_State *L);       /* ballast.simulation (l_sim.c) */
 void bl_lua_open_modal(lua_State *L);     /* Model:modal, ballast.Modes, ballast.load_modes (l_modal.c) */
 void bl_lua_open_post(lua_State *L);      /* ballast.third_octave (l_post.c) */
+void bl_lua_open_mpi(lua_State *L);       /* ballast.mpi (l_mpi.c) */
 
 /* Entry point of the module (also called by the executable). */
 int luaopen_ballast(lua_State *L);

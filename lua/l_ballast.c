@@ -191,6 +191,7 @@ int luaopen_ballast(lua_State *L)
     bl_lua_open_io(L);
     bl_lua_open_contact(L);
     bl_lua_open_render(L);
+    bl_lua_open_mpi(L);       /* ballast.mpi (l_mpi.c) */
     install_lazy(L);
     return 1;
 }

@@ -262,11 +262,13 @@ static void stats_publish(lua_State *L, int idx, const bl_modal_stats *s)
 }
 
 /* Model:modal{count=, range={f1,f2}, shift=, damping=, enrich=, block=, tol=, sturm=,
- * check=} */
+ * check=, backend="cholmod"|"slepc", ncv=} */
 static int m_modal(lua_State *L)
 {
     static const char *const keys[] = {"count", "range", "shift", "damping", "enrich",
-                                       "block", "tol", "sturm", "check", NULL};
+                                       "block", "tol", "sturm", "check", "backend", "ncv",
+                                       NULL};
+    static const char *const backends[] = {"cholmod", "slepc", NULL};
     const char *fn = "Model:modal";
     bl_model *model = bl_lua_checkmodel(L, 1);
     if (lua_isnoneornil(L, 2)) {
@@ -278,7 +280,11 @@ static int m_modal(lua_State *L)
     bl_modal_run_opts o;
     memset(&o, 0, sizeof o);
     modal_opts(L, &o.solve);
-    o.check = bl_lua_optboolean_field(L, 2, fn, "check", 1);   /* before any allocation */
+    o.backend = bl_lua_optenum_field(L, 2, fn, "backend", backends, BL_MODAL_BACKEND_CHOLMOD);
+    o.solve.ncv = (int)bl_lua_optinteger_field(L, 2, fn, "ncv", 0);
+    if (o.solve.ncv < 0) luaL_error(L, "%s: ncv = %d must be >= 0 (0: automatic)", fn, o.solve.ncv);
+    /* the truncation check needs the serial factorization: off by default with slepc */
+    o.check = bl_lua_optboolean_field(L, 2, fn, "check", o.backend == BL_MODAL_BACKEND_CHOLMOD);
     int *enodes = NULL, enn = 0, emask = 0;
     if (lua_getfield(L, 2, "enrich") != LUA_TNIL) {
         enrich_parse(L, -1, model->nnodes, &enodes, &enn, &emask);

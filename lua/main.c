@@ -31,6 +31,7 @@
 #include <lualib.h>
 
 #include "bl_lua.h"
+#include "par.h"
 #include "runner.h"
 
 #ifndef BL_VERSION
@@ -202,6 +203,25 @@ static int exit_code(int status)
     return g_interrupted ? 130 : 1;
 }
 
+/* Under mpirun/srun (docs/mpi.md): MPI starts now, so ballast.mpi.rank() is known to the
+ * script from its first line; ranks > 0 run quietly (no progress) with their stdout to
+ * /dev/null (BALLAST_MPI_OUTPUT=all keeps it): every rank runs the whole script, and one
+ * copy of what it prints is enough.  Their stderr (errors) stays. */
+static void mpi_start(int *quiet)
+{
+    if (!bl_par_available() || !bl_par_launched()) return;
+    if (bl_par_init(NULL) != BL_OK) {
+        fprintf(stderr, "ballast: started by an MPI launcher but MPI_Init failed\n");
+        return;
+    }
+    const char *all = getenv("BALLAST_MPI_OUTPUT");
+    if (bl_par_rank() > 0 && !(all && strcmp(all, "all") == 0)) {
+        *quiet = 1;
+        if (!freopen("/dev/null", "w", stdout))
+            fprintf(stderr, "ballast: rank %d: cannot silence stdout\n", bl_par_rank());
+    }
+}
+
 int main(int argc, char **argv)
 {
     const char *prog = argc > 0 ? argv[0] : "ballast";
@@ -239,6 +259,7 @@ int main(int argc, char **argv)
         }
     }
     if (i < argc) script = i;
+    mpi_start(&quiet);
 
     lua_State *L = luaL_newstate();
     if (!L) {
@@ -276,5 +297,8 @@ int main(int argc, char **argv)
     }
     int code = exit_code(status);
     lua_close(L);
+    /* a rank that failed alone would leave the others waiting in a collective */
+    if (code != 0) bl_par_abort(code);
+    bl_par_finalize();
     return code;
 }

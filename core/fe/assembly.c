@@ -100,7 +100,7 @@ int bl_assembly_element_matrices(const bl_assembly *a, int el, double *K, double
 /* Codes and matrices of element el as assembled: the uncondensed 33x33 matrices (24 node
  * DOF, then 9 internal with node6 = -1) for a hex with global internal DOF, otherwise
  * bl_assembly_element_dofs / _matrices.  K, M, C: 1089 entries, any may be NULL. */
-static int element_assembled(const bl_assembly *a, int el, int *code, int *node6, double *K,
+int bl_assembly_element_full(const bl_assembly *a, int el, int *code, int *node6, double *K,
                              double *M, double *C, int *nd)
 {
     int b = a->dof->el_bub ? a->dof->el_bub[el] : -1;
@@ -532,7 +532,7 @@ int bl_assembly_build(bl_assembly *A, unsigned what)
             bl_progress_end(&pg);
             return BL_EINTR;
         }
-        int st = element_assembled(A, e, code, node6, needK ? Ke : NULL, needM ? Me : NULL,
+        int st = bl_assembly_element_full(A, e, code, node6, needK ? Ke : NULL, needM ? Me : NULL,
                                    (what & BL_ASM_C) ? Ce : NULL, &nd);
         if (!st) {   /* a NaN or infinity is reported here, by element (assembly_check.c) */
             int nn2 = nd * nd;

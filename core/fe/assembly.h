@@ -62,6 +62,13 @@ int bl_assembly_element_dofs(const bl_assembly *a, int el, int *code, int *node6
 int bl_assembly_element_matrices(const bl_assembly *a, int el, double *K, double *M,
                                  double *C, int *nd);
 
+/* The element as the global matrices receive it: bl_assembly_element_matrices, except that
+ * a hex with global internal DOF (model.h BL_INCOMPAT_GLOBAL) gives its 33 x 33 uncondensed
+ * matrices, the 9 internal DOF coded as their global equations (arrays of 33; 1089 values).
+ * Used by bl_assembly_build and by the distributed assembly (modal_slepc.c). */
+int bl_assembly_element_full(const bl_assembly *a, int el, int *code, int *node6, double *K,
+                             double *M, double *C, int *nd);
+
 /* Stiffness of beam-solid coupling k (0 <= k < ncouple): the penalty
  * 1/2 kappa |theta - 1/2 curl u|^2, kappa = E V of the hex, curl at the hex centre;
  * 27 local DOF (rx ry rz of the node, then ux uy uz of the 8 hex nodes) with codes as in

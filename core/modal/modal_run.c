@@ -13,6 +13,7 @@
 #include "assembly.h"
 #include "dof.h"
 #include "modal_run.h"
+#include "modal_slepc.h"
 
 /* Free equation numbers of the selected node DOFs (constrained/absent ones skipped). */
 static int *enrich_eqs(bl_ctx *ctx, const bl_assembly *a, const int *nodes, int nn,
@@ -164,8 +165,9 @@ int bl_modal_run(bl_ctx *ctx, const bl_model *m, const bl_modal_run_opts *o,
     bl_assembly *a = NULL;
     double *F = NULL;
     int *eq = NULL;
+    int slepc = o->backend == BL_MODAL_BACKEND_SLEPC;
     int st = bl_assembly_new(ctx, m, &a);
-    if (!st) st = bl_assembly_build(a, BL_ASM_K | BL_ASM_M);
+    if (!st && !slepc) st = bl_assembly_build(a, BL_ASM_K | BL_ASM_M);
     if (!st && o->enrich_nodes) {
         eq = enrich_eqs(ctx, a, o->enrich_nodes, o->enrich_nn, o->enrich_dofs, &so.nenrich);
         if (!eq) st = BL_ENOMEM;
@@ -177,7 +179,8 @@ int bl_modal_run(bl_ctx *ctx, const bl_model *m, const bl_modal_run_opts *o,
     }
     so.enrich = eq;
     so.fingerprint = bl_modal_fingerprint(m);
-    if (!st) st = bl_modal_solve(ctx, &a->cc, a->K, a->M, &so, &r->modes, &r->stats);
+    if (!st && slepc) st = bl_modal_slepc_solve(ctx, a, &so, &r->modes, &r->stats);
+    else if (!st) st = bl_modal_solve(ctx, &a->cc, a->K, a->M, &so, &r->modes, &r->stats);
     if (!st) st = damping_apply(o, a, r->modes);
     if (!st) st = copy_map(ctx, a->dof, r);
     if (!st && r->trunc.nf > 0) trunc_summarize(&r->trunc, r->modes);

@@ -22,7 +22,13 @@ enum {
     BL_MODAL_DAMP_FULL         /* the materials' assembled C, full Phi^T C Phi */
 };
 
+/* Which solver (modal.h serial CHOLMOD block Lanczos, or modal_slepc.h on MPI ranks). */
+enum { BL_MODAL_BACKEND_CHOLMOD = 0, BL_MODAL_BACKEND_SLEPC = 1 };
+
 typedef struct bl_modal_run_opts {
+    int backend;               /* BL_MODAL_BACKEND_*: the slepc one is collective over the
+                                  MPI ranks, assembles K and M distributed (not here) and
+                                  refuses enrich and the truncation check */
     bl_modal_opts solve;       /* count/range/shift/block/tol/sturm (enrich, trunc_*,
                                   fingerprint are filled by bl_modal_run) */
     const int *enrich_nodes;   /* static corrections at these nodes (0-based), or NULL */

@@ -35,6 +35,11 @@
 
 #ifdef BL_HAVE_MUMPS
 #include <dmumps_c.h>
+#ifdef BL_HAVE_MPI
+#include <mpi.h>
+
+#include "par.h"
+#endif
 #include <stdlib.h>
 
 /* Inertia of A (CHOLMOD upper or lower symmetric) with MUMPS: INFOG(12) negative pivots.
@@ -67,7 +72,18 @@ static int sturm_mumps(bl_ctx *ctx, const cholmod_sparse *A, double s, const int
                 jcn[k] = j + 1;
                 a[k++] = Ax[p];
             }
+#ifdef BL_HAVE_MPI
+    /* an MPI build links MUMPS's parallel library (the sequential one's MPI stubs would
+     * clash with MPI): one process, MPI_COMM_SELF, MPI started if needed (par.h) */
+    int pst = bl_par_init(ctx);
+    if (pst) {
+        bl_free(ctx, irn), bl_free(ctx, jcn), bl_free(ctx, a), bl_free(ctx, pin);
+        return pst;
+    }
+    id.comm_fortran = (MUMPS_INT)MPI_Comm_c2f(MPI_COMM_SELF);
+#else
     id.comm_fortran = -987654;   /* USE_COMM_WORLD of the sequential MPI stub */
+#endif
     id.par = 1;
     id.sym = 2;                  /* general symmetric: LDL^T with 1x1/2x2 pivoting */
     id.job = -1;

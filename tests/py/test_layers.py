@@ -20,15 +20,17 @@ ALLOWED = {
     "core":         set(),
     "core/fe":      {"core"},
     "core/io":      {"core", "core/fe"},
-    "core/modal":   {"core", "core/fe"},
+    "core/par":     {"core"},
+    "core/modal":   {"core", "core/fe", "core/par"},
     "core/contact": {"core"},
     "core/mbs":     {"core"},
-    "core/sim":     {"core", "core/fe", "core/io", "core/modal", "core/contact", "core/mbs"},
+    "core/sim":     {"core", "core/fe", "core/io", "core/modal", "core/par", "core/contact",
+                     "core/mbs"},
     "core/post":    {"core", "core/fe", "core/io", "core/modal"},
-    "renderer":     {"core", "core/fe", "core/io", "core/modal", "core/contact", "core/mbs",
-                     "core/sim", "core/post"},
-    "lua":          {"core", "core/fe", "core/io", "core/modal", "core/contact", "core/mbs",
-                     "core/sim", "core/post", "renderer"},
+    "renderer":     {"core", "core/fe", "core/io", "core/modal", "core/par", "core/contact",
+                     "core/mbs", "core/sim", "core/post"},
+    "lua":          {"core", "core/fe", "core/io", "core/modal", "core/par", "core/contact",
+                     "core/mbs", "core/sim", "core/post", "renderer"},
 }
 LUA_HEADERS = {"lua.h", "lauxlib.h", "lualib.h", "luaconf.h"}
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^">]+)[">]', re.M)
