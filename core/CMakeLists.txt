@@ -42,6 +42,7 @@ if(BL_MPI)
     set(BL_HAVE_MPI ON)
   endif()
 endif()
+set(BL_HAVE_MPI ${BL_HAVE_MPI} PARENT_SCOPE)   # tests/ registers the MPI tests
 if(BL_HAVE_MPI)
   message(STATUS "ballast: MPI backend ON (SLEPc ${SLEPC_VERSION}, MPI ${MPI_C_VERSION}): "
                  "model:modal{backend = \"slepc\"}, ballast.study over mpirun ranks")

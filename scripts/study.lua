@@ -60,7 +60,7 @@ local function ser(v, out, depth)
 end
 
 local function write_atomic(path, text)
-  local tmp = path .. ".tmp"
+  local tmp = path .. ".tmp" .. (ballast.mpi.size() > 1 and ballast.mpi.rank() or "")
   local f, err = io.open(tmp, "w")
   if not f then error("ballast.study: cannot write '" .. path .. "': " .. tostring(err), 0) end
   f:write(text)
@@ -235,7 +235,9 @@ function Study:run(p)
         self.stats.cases_resumed, #pending)
   end
   local t0 = ballast.clock()
-  if #pending <= 1 or self.jobs <= 1 then
+  if ballast.mpi.size() > 1 then
+    self:run_ranks(pending, p.run)
+  elseif #pending <= 1 or self.jobs <= 1 then
     for i, c in ipairs(pending) do
       say(self, "ballast.study %s: case %d/%d '%s'", self.name, i, #pending, c.name)
       self.results[c.name] = run_one(self, c, p.run)
@@ -298,6 +300,42 @@ function Study:run(p)
   return self.results
 end
 
+-- Under mpirun (docs/mpi.md): every rank runs the script; the pending cases are dealt round
+-- robin (case i to rank (i-1) % size, so the split does not depend on timing), each rank runs
+-- and stores its own, then every rank's results go to every rank (ballast.mpi.allgather of
+-- the exact serialization), so the summary, plots and report are the serial sweep's.  A case
+-- that fails on one rank is reported by all of them after the exchange (no rank is left
+-- waiting).
+function Study:run_ranks(pending, run)
+  local rank, size = ballast.mpi.rank(), ballast.mpi.size()
+  local mine = {}
+  for i, c in ipairs(pending) do
+    if (i - 1) % size == rank then mine[#mine + 1] = c end
+  end
+  local results = {}
+  local ok, err = pcall(function()
+    for i, c in ipairs(mine) do
+      say(self, "ballast.study %s: rank %d/%d case %d/%d '%s'", self.name, rank, size, i, #mine, c.name)
+      results[c.name] = run_one(self, c, run)
+      results[c.name].rank = rank
+    end
+  end)
+  local out = { "return " }
+  ser({ ok = ok, err = (not ok) and tostring(err) or nil, results = results }, out, 0)
+  local all = ballast.mpi.allgather(table.concat(out))
+  for r, text in ipairs(all) do
+    local f = load(text, "=rank " .. (r - 1), "t", {})
+    local t = f and f()
+    if type(t) ~= "table" then error("ballast.study: rank " .. (r - 1) .. " sent no results", 0) end
+    if not t.ok then error(string.format("ballast.study: a case on rank %d failed: %s", r - 1, t.err), 0) end
+    for name, res in pairs(t.results) do
+      self.results[name] = res
+      self.stats.cases_run = self.stats.cases_run + 1
+    end
+  end
+  self.ranks = size
+end
+
 -- ---- summary, plots, report ------------------------------------------------------------------
 
 M.COLUMNS = { "case", "slab", "speed_m_s", "modes", "damping", "probe", "peak_uz_m", "peak_N_N",
@@ -339,7 +377,7 @@ function Study:write_summary(path, columns)
     for i, c in ipairs(columns) do f[i] = csv_field(row[c]) end
     lines[#lines + 1] = table.concat(f, ",")
   end
-  write_atomic(path, table.concat(lines, "\n") .. "\n")
+  if ballast.mpi.rank() == 0 then write_atomic(path, table.concat(lines, "\n") .. "\n") end
   return path
 end
 
@@ -402,12 +440,12 @@ function Study:report(p)
   L[#L + 1] = "## Run"
   L[#L + 1] = ""
   L[#L + 1] = string.format("%d cases (%d run now, %d kept from an earlier run); %d modal solve(s) "
-    .. "(%.1f s), %d basis(es) from the cache `%s`; cases %.1f s wall; jobs %d.", #self.order,
+    .. "(%.1f s), %d basis(es) from the cache `%s`; cases %.1f s wall; %s.", #self.order,
     st.cases_run, st.cases_resumed, st.modal_solves, st.t_modes, st.modes_loaded, self.cache,
-    st.t_cases, self.jobs)
+    st.t_cases, self.ranks and string.format("%d MPI ranks", self.ranks) or ("jobs " .. self.jobs))
   L[#L + 1] = ""
   local path = self.out .. "/report.md"
-  write_atomic(path, table.concat(L, "\n"))
+  if ballast.mpi.rank() == 0 then write_atomic(path, table.concat(L, "\n")) end
   return path
 end
 

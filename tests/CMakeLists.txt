@@ -62,6 +62,36 @@ foreach(src ${PY_TESTS})
   bl_label(py_${name} lua)
 endforeach()
 
+# tests/mpi/: the MPI backend and the distributed sweeps (docs/mpi.md), run on 2 ranks by
+# mpirun (label `mpi`); built only with the backend (core/CMakeLists.txt BL_HAVE_MPI).
+# Root (CI machines) must be allowed explicitly by Open MPI; --oversubscribe: a machine
+# with one core still runs the 2 ranks.
+if(BL_HAVE_MPI)
+  set(BL_MPIRUN ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe)
+  set(BL_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  file(GLOB MPI_C_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.c)
+  foreach(src ${MPI_C_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c)
+    target_link_libraries(${name} PRIVATE blcore)
+    target_compile_definitions(${name} PRIVATE BL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      BL_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+    add_test(NAME mpi_${name} COMMAND ${BL_MPIRUN} $<TARGET_FILE:${name}>
+      WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+    bl_label(mpi_${name} mpi)
+    set_property(TEST mpi_${name} APPEND PROPERTY ENVIRONMENT "${BL_MPI_ENV}")
+  endforeach()
+  file(GLOB MPI_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.py)
+  foreach(src ${MPI_PY_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    add_test(NAME mpi_${name} COMMAND ${BL_PYTHON3} ${src}
+      WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+    bl_label(mpi_${name} mpi)
+    set_property(TEST mpi_${name} APPEND PROPERTY ENVIRONMENT "${BL_MPI_ENV};BL_MPIEXEC=${MPIEXEC_EXECUTABLE}")
+  endforeach()
+endif()
+
 file(GLOB EXAMPLES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/examples/*.lua)
 foreach(src ${EXAMPLES})
   get_filename_component(name ${src} NAME_WE)
