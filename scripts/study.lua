@@ -194,6 +194,42 @@ local function run_one(s, c, run)
   return r
 end
 
+-- Under mpirun (docs/mpi.md): every rank runs the script; the pending cases are dealt round
+-- robin (case i to rank (i-1) % size, so the split does not depend on timing), each rank runs
+-- and stores its own, then every rank's results go to every rank (ballast.mpi.allgather of
+-- the exact serialization), so the summary, plots and report are the serial sweep's.  A case
+-- that fails on one rank is reported by all of them after the exchange (no rank is left
+-- waiting).
+local function run_ranks(self, pending, run)
+  local rank, size = ballast.mpi.rank(), ballast.mpi.size()
+  local mine = {}
+  for i, c in ipairs(pending) do
+    if (i - 1) % size == rank then mine[#mine + 1] = c end
+  end
+  local results = {}
+  local ok, err = pcall(function()
+    for i, c in ipairs(mine) do
+      say(self, "ballast.study %s: rank %d/%d case %d/%d '%s'", self.name, rank, size, i, #mine, c.name)
+      results[c.name] = run_one(self, c, run)
+      results[c.name].rank = rank
+    end
+  end)
+  local out = { "return " }
+  ser({ ok = ok, err = (not ok) and tostring(err) or nil, results = results }, out, 0)
+  local all = ballast.mpi.allgather(table.concat(out))
+  for r, text in ipairs(all) do
+    local f = load(text, "=rank " .. (r - 1), "t", {})
+    local t = f and f()
+    if type(t) ~= "table" then error("ballast.study: rank " .. (r - 1) .. " sent no results", 0) end
+    if not t.ok then error(string.format("ballast.study: a case on rank %d failed: %s", r - 1, t.err), 0) end
+    for name, res in pairs(t.results) do
+      self.results[name] = res
+      self.stats.cases_run = self.stats.cases_run + 1
+    end
+  end
+  self.ranks = size
+end
+
 --- s:run{ cases = {...}, run = function(case, s) -> result, prepare = function(case) -> model, opts }
 function Study:run(p)
   local fn = "Study:run"
@@ -234,9 +270,30 @@ function Study:run(p)
     say(self, "ballast.study %s: %d case(s) kept from an earlier run, %d to run", self.name,
         self.stats.cases_resumed, #pending)
   end
+  -- a task of a scheduler's job array (docs/mpi.md): BALLAST_STUDY_SHARD=k/n runs pending
+  -- case i when (i-1) % n == k, stores it and exits; a last run without it finds every case
+  -- kept and writes the summary
+  local shard = os.getenv("BALLAST_STUDY_SHARD")
+  if shard and shard ~= "" then
+    local k, n = shard:match("^(%d+)/(%d+)$")
+    k, n = tonumber(k), tonumber(n)
+    if not (k and n and n >= 1 and k < n) then
+      error("ballast.study: BALLAST_STUDY_SHARD = '" .. shard .. "' must be k/n with 0 <= k < n", 0)
+    end
+    local part = {}
+    for i, c in ipairs(pending) do
+      if (i - 1) % n == k then part[#part + 1] = c end
+    end
+    for i, c in ipairs(part) do
+      say(self, "ballast.study %s: shard %d/%d case %d/%d '%s'", self.name, k, n, i, #part, c.name)
+      run_one(self, c, p.run)
+    end
+    ballast.mpi.barrier()
+    os.exit(0)
+  end
   local t0 = ballast.clock()
   if ballast.mpi.size() > 1 then
-    self:run_ranks(pending, p.run)
+    run_ranks(self, pending, p.run)
   elseif #pending <= 1 or self.jobs <= 1 then
     for i, c in ipairs(pending) do
       say(self, "ballast.study %s: case %d/%d '%s'", self.name, i, #pending, c.name)
@@ -298,42 +355,6 @@ function Study:run(p)
   end
   self.stats.t_cases = self.stats.t_cases + (ballast.clock() - t0)
   return self.results
-end
-
--- Under mpirun (docs/mpi.md): every rank runs the script; the pending cases are dealt round
--- robin (case i to rank (i-1) % size, so the split does not depend on timing), each rank runs
--- and stores its own, then every rank's results go to every rank (ballast.mpi.allgather of
--- the exact serialization), so the summary, plots and report are the serial sweep's.  A case
--- that fails on one rank is reported by all of them after the exchange (no rank is left
--- waiting).
-function Study:run_ranks(pending, run)
-  local rank, size = ballast.mpi.rank(), ballast.mpi.size()
-  local mine = {}
-  for i, c in ipairs(pending) do
-    if (i - 1) % size == rank then mine[#mine + 1] = c end
-  end
-  local results = {}
-  local ok, err = pcall(function()
-    for i, c in ipairs(mine) do
-      say(self, "ballast.study %s: rank %d/%d case %d/%d '%s'", self.name, rank, size, i, #mine, c.name)
-      results[c.name] = run_one(self, c, run)
-      results[c.name].rank = rank
-    end
-  end)
-  local out = { "return " }
-  ser({ ok = ok, err = (not ok) and tostring(err) or nil, results = results }, out, 0)
-  local all = ballast.mpi.allgather(table.concat(out))
-  for r, text in ipairs(all) do
-    local f = load(text, "=rank " .. (r - 1), "t", {})
-    local t = f and f()
-    if type(t) ~= "table" then error("ballast.study: rank " .. (r - 1) .. " sent no results", 0) end
-    if not t.ok then error(string.format("ballast.study: a case on rank %d failed: %s", r - 1, t.err), 0) end
-    for name, res in pairs(t.results) do
-      self.results[name] = res
-      self.stats.cases_run = self.stats.cases_run + 1
-    end
-  end
-  self.ranks = size
 end
 
 -- ---- summary, plots, report ------------------------------------------------------------------

@@ -21,7 +21,8 @@ done
 
 # Build tools, the linked libraries, and the test peers (CalculiX, python3 for the pty
 # REPL tests and the SciPy benchmark peer); clang + its libFuzzer runtime for the readers'
-# fuzzing (tools/fuzz.sh, run by CI).
+# fuzzing (tools/fuzz.sh, run by CI); PETSc + SLEPc (with Open MPI and MUMPS) for the
+# distributed modal backend and the sweeps over mpirun ranks (docs/mpi.md).
 PACKAGES=(
   build-essential cmake pkg-config
   lua5.4 liblua5.4-dev
@@ -30,6 +31,7 @@ PACKAGES=(
   calculix-ccx
   python3 python3-pexpect python3-numpy python3-scipy python3-meshio
   clang libclang-rt-14-dev
+  petsc-dev slepc-dev openmpi-bin
 )
 
 missing=()

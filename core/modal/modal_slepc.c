@@ -318,11 +318,34 @@ static int eps_setup(bl_ctx *ctx, const dist *d, const bl_modal_opts *o, double 
     P(KSPGetPC(ksp, &pc));
     P(PCSetType(pc, PCCHOLESKY));
     P(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+    /* null pivots detected (INFOG(28)) rather than divided by; the factor matrix exists only
+     * inside EPSSetUp, so through the options of the ST's prefix (unless the user set it) */
+    PetscBool set = PETSC_FALSE;
+    P(PetscOptionsHasName(NULL, NULL, "-st_mat_mumps_icntl_24", &set));
+    if (!set) P(PetscOptionsSetValue(NULL, "-st_mat_mumps_icntl_24", "1"));
     P(EPSMonitorSet(eps, monitor, w, NULL));
     P(EPSSetStoppingTestFunction(eps, stopping, w, NULL));
     P(EPSSetFromOptions(eps));   /* PETSC_OPTIONS="-eps_..." for experts */
 done:
     return st;
+}
+
+/* Entries of MUMPS's factor of K - sigma M (INFOG(29); negative: millions), its negative
+ * pivots (INFOG(12)) and null pivots (INFOG(28)). */
+static double factor_entries(EPS eps, int *nneg, int *nnull)
+{
+    ST stx;
+    KSP ksp;
+    PC pc;
+    Mat F;
+    PetscInt v = 0, a = 0, b = 0;
+    *nneg = *nnull = 0;
+    if (EPSGetST(eps, &stx) || STGetKSP(stx, &ksp) || KSPGetPC(ksp, &pc) ||
+        PCFactorGetMatrix(pc, &F) || MatMumpsGetInfog(F, 29, &v) ||
+        MatMumpsGetInfog(F, 12, &a) || MatMumpsGetInfog(F, 28, &b))
+        return NAN;
+    *nneg = (int)a, *nnull = (int)b;
+    return v < 0 ? -1e6 * (double)v : (double)v;
 }
 
 /* Count the pairs to return: o->count, extended over a cluster of equal eigenvalues. */
@@ -449,6 +472,7 @@ int bl_modal_slepc_solve(bl_ctx *ctx, const bl_assembly *a, const bl_modal_opts 
     bl_modes *m = NULL;
     mon w = {.ctx = ctx, .nev = o->count};
     PetscInt nconv = 0, its = 0;
+    int nneg = 0, nnull = 0;
     KSP ksp;
     ST stx;
     st = dist_assemble(ctx, a, &d);
@@ -461,6 +485,15 @@ int bl_modal_slepc_solve(bl_ctx *ctx, const bl_assembly *a, const bl_modal_opts 
         goto done;
     }
     sx.t_factor = bl_time_now() - t0;
+    sx.nnz_L = factor_entries(eps, &nneg, &nnull);
+    if (nneg > 0 || nnull > 0) {   /* K - sigma M must be positive definite (§2) */
+        st = bl_ctx_error(ctx, BL_ESINGULAR, "modal (slepc): K - sigma M (sigma = %g) is not "
+                          "positive definite (%d negative, %d null pivots): the model is "
+                          "unconstrained or has a mechanism, or sigma is not below the lowest "
+                          "eigenvalue; add boundary conditions or pass a negative shift (e.g. "
+                          "shift = -1) to compute rigid-body modes", sigma, nneg, nnull);
+        goto done;
+    }
     bl_progress_begin(&w.pg, ctx, o->progress_out, "modal: SLEPc Krylov-Schur", o->count, "modes");
     double t1 = bl_time_now();
     PetscErrorCode pe = EPSSolve(eps);

@@ -74,12 +74,13 @@ int bl_par_petsc(bl_ctx *ctx)
     PetscBool done = PETSC_FALSE;
     SlepcInitialized(&done);
     if (done) return BL_OK;
-    /* no PETSc signal handler (ours reports Ctrl-C), no PETSc option file; MUMPS must give
-     * the inertia of a distributed LDL^T (ICNTL(13) = 1: no ScaLAPACK root node) */
+    /* no PETSc signal handler (ours reports Ctrl-C); no report of unused options at exit */
     PetscOptionsSetValue(NULL, "-no_signal_handler", NULL);
-    PetscOptionsSetValue(NULL, "-skip_petscrc", NULL);
+    PetscOptionsSetValue(NULL, "-options_left", "0");
     if (SlepcInitialize(NULL, NULL, NULL, NULL) != 0)
         return bl_ctx_error(ctx, BL_ESTATE, "SLEPc: SlepcInitialize failed");
+    /* errors come back as codes with their text in our messages, not printed by PETSc */
+    PetscPushErrorHandler(PetscReturnErrorHandler, NULL);
     g_petsc = 1;
     return BL_OK;
 #else

@@ -355,6 +355,11 @@ local ENTRIES = {
     end },
   { "ballast.clock" },
   { "ballast.memory" },
+  -- ballast.mpi (one rank here; the MPI tests run the collectives on two)
+  { "ballast.mpi.rank" },
+  { "ballast.mpi.size" },
+  { "ballast.mpi.barrier" },
+  { "ballast.mpi.allgather", args = { "text" } },
   { "ballast.stats" },
   { "ballast.progress", args = { { label = "x", total = 3, unit = "it" } } },
   { "ballast.model", args = { { merge_tol = 1e-8, beam_solid = "curl", beam_solid_scale = 1,
@@ -452,6 +457,7 @@ local ENTRIES = {
     -- an empty enrich list is named by enrich; shift = -1e300 by the Sturm count it spoils
     skip = { nodes = "enrich selects no free DOF", dofs = "enrich selects no free DOF", shift = "Sturm check" } },
   { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end, args = { { count = 2, damping = { 0.01, 0.02 }, check = false } } },
+  { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end, args = { { count = 2, backend = "slepc", ncv = 12, tol = 1e-12 } }, short = true },
   -- Selection (C __index: s:list(), s:nodes())
   { "Selection:list", self = Vsel, args = {} },
   { "Selection:nodes", self = Vsel, args = {} },

@@ -9,6 +9,8 @@
 2. a sweep: the seed's bridge-approach study (examples/bridge_approach_study.lua, small)
    run serially and on 2 ranks gives byte-identical summary.csv (one OpenBLAS thread per
    process in both), both ranks ran cases, and the report names the 2 ranks;
+   the same study as a job array: shard tasks BALLAST_STUDY_SHARD=0/2 and 1/2, then a
+   merge run, gives the same summary again (docs/slurm_sweep.sh);
 3. a script error on one rank only ends the whole run at once (non-zero status, the
    message on stderr) instead of leaving rank 0 waiting in a collective.
 """
@@ -128,6 +130,18 @@ def test_study(tmp):
     check("rank 0/2 case" in err and "rank 1/2 case" in err, "both ranks ran cases: " + err[-800:])
     rep = open(os.path.join(b, "report.md")).read()
     check("2 MPI ranks" in rep, "the report names the ranks")
+    # a scheduler's job array: two shard tasks, then the merge run (every case kept)
+    c = os.path.join(tmp, "shards")
+    for k in (0, 1):
+        rc, out, err = run([BIN, script, c], env=dict(env, BALLAST_STUDY_SHARD=f"{k}/2"))
+        check(rc == 0, f"shard {k}/2 exit {rc}: {err[-1500:]}")
+    ncase = len([f for f in os.listdir(os.path.join(c, "cases")) if f.endswith(".lua")])
+    check(not os.path.exists(os.path.join(c, "summary.csv")), "a shard task writes no summary")
+    rc, out, err = run([BIN, script, c], env=env)
+    check(rc == 0, f"merge run exit {rc}: {err[-1500:]}")
+    sc = open(os.path.join(c, "summary.csv")).read() if rc == 0 else ""
+    print(f"job array: {ncase} cases from 2 shard tasks; merged summary identical: {sc == sa}")
+    check(sc == sa, "job-array summary equals the serial one byte for byte")
 
 
 def test_fail_on_one(tmp):
