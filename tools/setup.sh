@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # tools/setup.sh -- install what ballast needs on Debian 12 (when missing) and build it.
 #
-#   tools/setup.sh [--build-dir DIR] [--sanitize] [--no-build]
+#   tools/setup.sh [--build-dir DIR] [--sanitize] [--no-build] [--no-mpi]
+#
+# --no-mpi builds without the PETSc/SLEPc backend (sequential MUMPS, no MPI in the process).
 #
 # Packages come from Debian only (see README "Dependencies").  Installing needs root (or
 # sudo); when every package is present nothing is installed and no root is needed.
@@ -10,11 +12,13 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$here/build"
 sanitize=OFF
 do_build=1
+mpi=ON
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) build="$2"; shift 2 ;;
     --sanitize) sanitize=ON; shift ;;
     --no-build) do_build=0; shift ;;
+    --no-mpi) mpi=OFF; shift ;;
     *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -49,7 +53,7 @@ fi
 if [ "$do_build" = 1 ]; then
   werror=OFF
   if [ "${CI:-}" = "true" ] || [ "$sanitize" = ON ]; then werror=ON; fi
-  cmake -S "$here" -B "$build" -DBL_WERROR="${BL_WERROR:-$werror}" -DBL_SANITIZE="$sanitize" \
+  cmake -S "$here" -B "$build" -DBL_WERROR="${BL_WERROR:-$werror}" -DBL_SANITIZE="$sanitize" -DBL_MPI="$mpi" \
         -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build.cmake.log" 2>&1 \
     || { cat "$build.cmake.log" >&2; exit 1; }
   if ! cmake --build "$build" -j"$(nproc)" > "$build.build.log" 2>&1; then

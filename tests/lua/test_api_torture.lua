@@ -457,7 +457,6 @@ local ENTRIES = {
     -- an empty enrich list is named by enrich; shift = -1e300 by the Sturm count it spoils
     skip = { nodes = "enrich selects no free DOF", dofs = "enrich selects no free DOF", shift = "Sturm check" } },
   { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end, args = { { count = 2, damping = { 0.01, 0.02 }, check = false } } },
-  { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end, args = { { count = 2, backend = "slepc", ncv = 12, tol = 1e-12 } }, short = true },
   -- Selection (C __index: s:list(), s:nodes())
   { "Selection:list", self = Vsel, args = {} },
   { "Selection:nodes", self = Vsel, args = {} },
@@ -538,6 +537,11 @@ local ENTRIES = {
   { "Progress:update", self = Vprog, args = { 1 } },
   { "Progress:done", self = Vprog, args = {} },
 }
+-- the distributed backend, in a build that has it (without: "built without MPI", below)
+if ballast.mpi.available then
+  ENTRIES[#ENTRIES + 1] = { "Model:modal", self = VM, fingerprint = function() return VM:fingerprint() end,
+    args = { { count = 2, backend = "slepc", ncv = 12, tol = 1e-12 } }, short = true }
+end
 
 -- every public function is in ENTRIES (a new one without a torture entry fails here)
 local listed = {}
@@ -779,6 +783,10 @@ local function refuses(f, pat, what)
   local ok, err = pcall(f)
   if ok then report(what, what .. ": accepted")
   elseif not tostring(err):find(pat) then report(what, what .. ": " .. tostring(err) .. " (want " .. pat .. ")") end
+end
+if not ballast.mpi.available then
+  refuses(function() return VM:modal{ count = 2, backend = "slepc" } end, "built without MPI",
+          "Model:modal{backend = 'slepc'} in a build without MPI")
 end
 refuses(function() return Vsys:step(1e12) end, "step count", "System:step(1e12)")
 refuses(function() return Vsys:step(2 ^ 32 + 1) end, "step count", "System:step(2^32+1)")

@@ -11,7 +11,9 @@
  *     ccx 2.20 on the same file to 2e-6 (ccx prints 7 digits);
  *  3. the Sturm check catches a dropped mode: the modes with column 4 removed give
  *     "1 mode(s) missed" from bl_modal_slepc_check, on every rank;
- *  4. the collective pieces: every rank holds the same modes (bitwise: a checksum of lambda
+ *  4. a free block: refused at sigma = 0 ("negative shift"), with sigma = -1 its 6 rigid-body
+ *     modes and the elastic ones equal to the serial solver's (1e-8);
+ *  5. the collective pieces: every rank holds the same modes (bitwise: a checksum of lambda
  *     and phi all-reduced), the elements were shared (each rank assembled some).
  */
 #include <math.h>
@@ -119,6 +121,60 @@ static void slab_vs_serial(void)
     bl_ctx_free(&ctx);
 }
 
+/* a free (unconstrained) block: refused at sigma = 0 with the serial solver's advice; with a
+ * negative shift the 6 rigid-body modes (f ~ 0) and the elastic ones, equal to the serial
+ * solver's with the same shift */
+static void free_block(void)
+{
+    bl_ctx *ctx = bl_ctx_new();
+    ctx->quiet = 1;
+    bl_model *m = bl_model_new(ctx);
+    bl_material mat = {.E = 30e9, .nu = 0.2, .rho = 2400};
+    snprintf(mat.name, sizeof mat.name, "concrete");
+    int im = bl_model_add_material(m, &mat), ip = bl_model_add_part(m, "b", BL_HEX_FULL);
+    bl_block_opts bo;
+    memset(&bo, 0, sizeof bo);
+    const double c[8][3] = {{0, 0, 0}, {3, 0, 0}, {3, 1, 0}, {0, 1, 0},
+                            {0, 0, 0.6}, {3, 0, 0.6}, {3, 1, 0.6}, {0, 1, 0.6}};
+    memcpy(bo.corner, c, sizeof c);
+    bo.n[0] = 15, bo.n[1] = 5, bo.n[2] = 4, bo.mat = im, bo.part = ip, bo.variant = -1;
+    int first = 0, *nodes = NULL, nn = 0;
+    bl_mesh_block(m, &bo, &first, &nodes, &nn);
+    bl_free(ctx, nodes);
+    bl_assembly *a = NULL;
+    bl_modes *ms = NULL, *mp = NULL;
+    int st = bl_assembly_new(ctx, m, &a);
+    bl_modal_opts o;
+    bl_modal_opts_default(&o);
+    o.count = 12;
+    if (!st) st = bl_modal_slepc_solve(ctx, a, &o, &mp, NULL);
+    if (rank == 0) printf("free block, sigma = 0: %s\n", bl_ctx_message(ctx));
+    ASSERT_EQ_INT(st, BL_ESINGULAR);
+    ASSERT_TRUE(strstr(bl_ctx_message(ctx), "negative shift") != NULL);
+    o.shift_set = 1, o.shift = -1;
+    st = bl_modal_slepc_solve(ctx, a, &o, &mp, NULL);
+    ASSERT_EQ_INT(st, 0);
+    st = bl_assembly_build(a, BL_ASM_K | BL_ASM_M);
+    if (!st) st = bl_modal_solve(ctx, &a->cc, a->K, a->M, &o, &ms, NULL);
+    ASSERT_EQ_INT(st, 0);
+    if (ms && mp) {
+        double rigid = 0, dl = 0;
+        for (int j = 0; j < 6; j++) rigid = fmax(rigid, fabs(mp->lambda[j]));
+        for (int j = 6; j < 12; j++) dl = fmax(dl, fabs(mp->lambda[j] - ms->lambda[j]) / ms->lambda[j]);
+        if (rank == 0)
+            printf("free block, sigma = -1: 6 rigid |lambda| <= %.2e, elastic 7..12 vs serial "
+                   "%.2e, f7 = %.4f Hz, Sturm %d\n", rigid, dl, mp->freq[6], mp->sturm_count);
+        ASSERT_TRUE(rigid <= 1e-6 * mp->lambda[6]);
+        ASSERT_TRUE(dl <= 1e-8);
+        ASSERT_EQ_INT(mp->sturm_count, 12);
+    }
+    bl_modes_free(&ms);
+    bl_modes_free(&mp);
+    bl_assembly_free(&a);
+    bl_model_free(&m);
+    bl_ctx_free(&ctx);
+}
+
 /* 2: ccx on rank 0, its eigenvalues broadcast */
 static void imported_vs_ccx(void)
 {
@@ -172,6 +228,7 @@ int main(void)
     rank = bl_par_rank();
     slab_vs_serial();
     imported_vs_ccx();
+    free_block();
     int fails = bl_test_fail_, all = 0;
     MPI_Allreduce(&fails, &all, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
     if (rank == 0) printf("%d rank(s), %d failure(s) in all ranks\n", bl_par_size(), all);
