@@ -66,10 +66,13 @@ bl_layer(post    blmodal blio blfe blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS
 # LDL' is unpivoted and ~15x slower.  Installed by tools/setup.sh (libmumps-seq-dev).
 # An MPI build links MUMPS's parallel library instead (libmumps-dev, a PETSc dependency):
 # the sequential one defines MPI stubs that would clash with the real MPI.
+# (two cache variables: a reconfigure with the other BL_MPI must not keep the other library)
 if(BL_HAVE_MPI)
-  find_library(DMUMPS_LIBRARY dmumps REQUIRED)
+  find_library(DMUMPS_PAR_LIBRARY dmumps REQUIRED)
+  set(DMUMPS_LIBRARY ${DMUMPS_PAR_LIBRARY})
 else()
-  find_library(DMUMPS_LIBRARY dmumps_seq REQUIRED)
+  find_library(DMUMPS_SEQ_LIBRARY dmumps_seq REQUIRED)
+  set(DMUMPS_LIBRARY ${DMUMPS_SEQ_LIBRARY})
 endif()
 find_path(DMUMPS_INCLUDE_DIR dmumps_c.h REQUIRED)
 target_include_directories(blmodal PRIVATE ${DMUMPS_INCLUDE_DIR})
