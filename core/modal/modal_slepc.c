@@ -537,6 +537,8 @@ int bl_modal_slepc_solve(bl_ctx *ctx, const bl_assembly *a, const bl_modal_opts 
     sx.nsolve_cols = (int)its;
     P(EPSGetIterationNumber(eps, &its));
     sx.nrestart = (int)its;
+    EPSDestroy(&eps);   /* its factorization is freed before the Sturm one is made */
+    eps = NULL;
     if (o->sturm) {
         st = dist_check(ctx, &d, m, next, &sx.t_sturm);
         sx.nsturm = 1;
