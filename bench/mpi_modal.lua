@@ -25,7 +25,7 @@ if ballast.mpi.rank() == 0 then
   local st = modes.stats
   local f = assert(io.open(out, "w"))
   f:write(string.format("ndof %d\nranks %d\nwall %.3f\nfactor %.3f\nsolve %.3f\nsturm %.3f\nrhs %d\nnnz_L %.0f\n",
-    modes.ndof or 0, ballast.mpi.size(), t, st.factor or 0, st.solve or 0, st.sturm or 0, st.rhs or 0, st.nnz_L or 0))
+    modes.ndof or 0, ballast.mpi.size(), t, st.factor or 0, st.solves or 0, st.sturm or 0, st.rhs or 0, st.nnz_L or 0))
   for i = 1, #modes.frequencies do f:write(string.format("f %.15g\n", modes.frequencies[i])) end
   f:close()
 end

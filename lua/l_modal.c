@@ -239,7 +239,7 @@ static void trunc_publish(lua_State *L, int idx, const bl_modal_truncation_repor
 /* modes.stats: where the solve's time went (bl_modal_stats; seconds and counts). */
 static void stats_publish(lua_State *L, int idx, const bl_modal_stats *s)
 {
-    static const char *const tn[] = {"factor", "solve", "products", "orthogonalization",
+    static const char *const tn[] = {"factor", "solves", "products", "orthogonalization",
                                      "rayleigh_ritz", "residuals", "sturm", "total"};
     double tv[] = {s->t_factor, s->t_solve, s->t_mmul, s->t_orth, s->t_rr, s->t_resid,
                    s->t_sturm, s->t_total};

@@ -39,12 +39,13 @@ T.check(modes.count == 6, "6 modes")
 do   -- modes.stats: every phase timed, counts consistent with the solve
   local s = modes.stats
   T.check(type(s) == "table", "modes.stats is a table")
-  for _, k in ipairs{ "factor", "solve", "products", "orthogonalization", "rayleigh_ritz",
+  for _, k in ipairs{ "factor", "solves", "products", "orthogonalization", "rayleigh_ritz",
                       "residuals", "sturm", "total" } do
     T.check(type(s[k]) == "number" and s[k] >= 0 and s[k] <= s.total + 1e-9,
             "stats." .. k .. " in [0, total]")
   end
   T.check(s.factor > 0 and s.total > 0, "factor and total timed")
+  T.check(s.solve == nil, "the block solves are stats.solves (issue 17's name), not stats.solve")
   T.check(s.sturm_factorizations == 1, "one inertia factorization for a count solve")
   T.check(s.threads >= 1 and s.nnz_L > 0, "threads and nnz_L")
   T.check(s.rhs == 0 or s.rhs >= modes.count, "rhs: none (dense path) or at least one per mode")
