@@ -299,6 +299,5 @@ int main(int argc, char **argv)
     lua_close(L);
     /* a rank that failed alone would leave the others waiting in a collective */
     if (code != 0) bl_par_abort(code);
-    bl_par_finalize();
-    return code;
+    return code;   /* MPI, if started, is finalized at exit (par.c registers it) */
 }

@@ -200,12 +200,18 @@ end
 -- the exact serialization), so the summary, plots and report are the serial sweep's.  A case
 -- that fails on one rank is reported by all of them after the exchange (no rank is left
 -- waiting).
+-- the cases i of list with (i-1) % n == k: share k of n, independent of timing
+local function deal(list, k, n)
+  local part = {}
+  for i, c in ipairs(list) do
+    if (i - 1) % n == k then part[#part + 1] = c end
+  end
+  return part
+end
+
 local function run_ranks(self, pending, run)
   local rank, size = ballast.mpi.rank(), ballast.mpi.size()
-  local mine = {}
-  for i, c in ipairs(pending) do
-    if (i - 1) % size == rank then mine[#mine + 1] = c end
-  end
+  local mine = deal(pending, rank, size)
   local results = {}
   local ok, err = pcall(function()
     for i, c in ipairs(mine) do
@@ -280,10 +286,8 @@ function Study:run(p)
     if not (k and n and n >= 1 and k < n) then
       error("ballast.study: BALLAST_STUDY_SHARD = '" .. shard .. "' must be k/n with 0 <= k < n", 0)
     end
-    local part = {}
-    for i, c in ipairs(pending) do
-      if (i - 1) % n == k then part[#part + 1] = c end
-    end
+    -- (a task started with mpirun deals its share over its ranks too)
+    local part = deal(deal(pending, k, n), ballast.mpi.rank(), ballast.mpi.size())
     for i, c in ipairs(part) do
       say(self, "ballast.study %s: shard %d/%d case %d/%d '%s'", self.name, k, n, i, #part, c.name)
       run_one(self, c, p.run)

@@ -34,15 +34,22 @@ function(bl_label name default)
 endfunction()
 
 file(GLOB C_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c/test_*.c)
-foreach(src ${C_TESTS})
+# bl_c_test(src test-name label [launcher...]): one C test program and its ctest entry
+function(bl_c_test src test label)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c)
   target_link_libraries(${name} PRIVATE blcore blrender)
   target_compile_definitions(${name} PRIVATE BL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     BL_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
-  add_test(NAME c_${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
-  bl_label(c_${name} unit)
+  add_test(NAME ${test} COMMAND ${ARGN} $<TARGET_FILE:${name}>
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+  bl_label(${test} ${label})
+endfunction()
+
+foreach(src ${C_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  bl_c_test(${src} c_${name} unit)
 endforeach()
 
 file(GLOB LUA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lua/test_*.lua)
@@ -68,18 +75,11 @@ endforeach()
 # with one core still runs the 2 ranks.
 if(BL_HAVE_MPI)
   set(BL_MPIRUN ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe)
-  set(BL_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  set(BL_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   file(GLOB MPI_C_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.c)
   foreach(src ${MPI_C_TESTS})
     get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src})
-    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/c)
-    target_link_libraries(${name} PRIVATE blcore)
-    target_compile_definitions(${name} PRIVATE BL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      BL_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
-    add_test(NAME mpi_${name} COMMAND ${BL_MPIRUN} $<TARGET_FILE:${name}>
-      WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
-    bl_label(mpi_${name} mpi)
+    bl_c_test(${src} mpi_${name} mpi ${BL_MPIRUN})
     set_property(TEST mpi_${name} APPEND PROPERTY ENVIRONMENT "${BL_MPI_ENV}")
   endforeach()
   file(GLOB MPI_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.py)

@@ -76,6 +76,14 @@ int bl_sturm_count_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, chol
                         double s, int method, const int *perm, int *count, double *min_pivot);
 int bl_modal_check_complete_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
                                  cholmod_sparse *M, bl_modes *m, double next, const int *perm);
+/* The completeness check with any inertia: the Sturm shift s = lambda_last + half the gap
+ * to next (1e-3 relative above the last when next is not above it), nudged up to twice by
+ * 1e-6 relative when count reports BL_ESINGULAR (s on an eigenvalue), then the verdict.
+ * count(data, s, &cnt) gives the number of eigenvalues below s (sturm.c: the serial LDL^T;
+ * modal_slepc.c: MUMPS's distributed one). */
+typedef int (*bl_modal_inertia_fn)(void *data, double s, int *cnt);
+int bl_modal_check_complete_with(bl_ctx *ctx, bl_modes *m, double next,
+                                 bl_modal_inertia_fn count, void *data);
 /* The Sturm verdict: cnt eigenvalues lie below s by inertia and the modes hold `held` pairs
  * below s; records sturm_count/sturm_shift in m, BL_ESTATE naming the missed or spurious
  * number when they differ. */

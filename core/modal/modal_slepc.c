@@ -202,8 +202,16 @@ done:
 
 /* Eigenvalues of K phi = lambda M phi below s: negative pivots of MUMPS's LDL^T of K - s M
  * (nzero > 0: s is an eigenvalue to the factorization's precision -> BL_ESINGULAR). */
-static int dist_inertia(bl_ctx *ctx, const dist *d, double s, int *count, double *nnzL)
+typedef struct inertia_arg {
+    bl_ctx *ctx;
+    const dist *d;
+} inertia_arg;
+
+static int dist_inertia(void *data, double s, int *count)
 {
+    const inertia_arg *q = data;
+    bl_ctx *ctx = q->ctx;
+    const dist *d = q->d;
     Mat A = NULL, F = NULL;
     int st = BL_OK;
     PetscInt nneg = 0, nzero = 0, npos = 0;
@@ -217,36 +225,23 @@ static int dist_inertia(bl_ctx *ctx, const dist *d, double s, int *count, double
     P(MatCholeskyFactorSymbolic(F, A, NULL, &info));
     P(MatCholeskyFactorNumeric(F, A, &info));
     P(MatGetInertia(F, &nneg, &nzero, &npos));
-    if (nnzL) {
-        PetscInt v = 0;
-        P(MatMumpsGetInfog(F, 29, &v));
-        *nnzL = v < 0 ? -1e6 * (double)v : (double)v;
-    }
     *count = (int)nneg;
-    if (nzero > 0) st = BL_ESINGULAR;
+    if (nzero > 0)
+        st = bl_ctx_error(ctx, BL_ESINGULAR, "Sturm check: K - s M singular at s = %.10g", s);
 done:
     if (F) MatDestroy(&F);
     if (A) MatDestroy(&A);
     return st;
 }
 
+/* The completeness check (sturm.c's shift, nudge and verdict) with the distributed inertia. */
 static int dist_check(bl_ctx *ctx, const dist *d, bl_modes *m, double next, double *t)
 {
-    if (m->nmodes == 0) return BL_OK;
-    double t0 = bl_time_now(), last = m->lambda[0];
-    for (int j = 1; j < m->nmodes; j++) last = fmax(last, m->lambda[j]);
-    double scale = fmax(fabs(last), fmax(fabs(m->shift), 1e-6));
-    double s = next > last + 1e-8 * scale ? last + 0.5 * (next - last) : last + 1e-3 * scale;
-    int cnt = -1, st = BL_ESINGULAR;
-    for (int tries = 0; tries < 3 && st == BL_ESINGULAR; tries++) {
-        st = dist_inertia(ctx, d, s, &cnt, NULL);
-        if (st == BL_ESINGULAR) s += 1e-6 * scale;   /* s hit an eigenvalue: nudge it */
-    }
+    double t0 = bl_time_now();
+    inertia_arg q = {ctx, d};
+    int st = bl_modal_check_complete_with(ctx, m, next, dist_inertia, &q);
     if (t) *t = bl_time_now() - t0;
-    if (st == BL_ESINGULAR)
-        return bl_ctx_error(ctx, st, "Sturm check: K - s M singular at s = %.10g", s);
-    if (st) return st;
-    return bl_modal_sturm_verdict(ctx, m, s, cnt, m->nmodes);
+    return st;
 }
 
 int bl_modal_slepc_check(bl_ctx *ctx, const bl_assembly *a, bl_modes *m, double next)
@@ -349,12 +344,11 @@ static double factor_entries(EPS eps, int *nneg, int *nnull)
 }
 
 /* Count the pairs to return: o->count, extended over a cluster of equal eigenvalues. */
-static int take_count(EPS eps, int count, PetscInt nconv, double *lam, double *next)
+static int take_count(int count, PetscInt nconv, const double *lam, double *next)
 {
     int n = count;
     while (n < nconv && fabs(lam[n] - lam[n - 1]) <= 1e-10 * fmax(fabs(lam[n]), 1e-300)) n++;
     *next = n < nconv ? lam[n] : -INFINITY;
-    (void)eps;
     return n;
 }
 
@@ -513,7 +507,7 @@ int bl_modal_slepc_solve(bl_ctx *ctx, const bl_assembly *a, const bl_modal_opts 
     lam = bl_malloc(ctx, sizeof(double) * (size_t)nconv);
     if ((st = agree(ctx, lam ? BL_OK : BL_ENOMEM))) goto done;
     for (PetscInt i = 0; i < nconv; i++) P(EPSGetEigenvalue(eps, i, &lam[i], NULL));
-    int nm = take_count(eps, o->count, nconv, lam, &next);
+    int nm = take_count(o->count, nconv, lam, &next);
     st = agree(ctx, bl_modes_new(ctx, (int)d.n, nm, 0, &m));
     if (st) goto done;
     m->shift = sigma;

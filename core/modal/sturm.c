@@ -225,8 +225,8 @@ int bl_modal_check_complete(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
     return bl_modal_check_complete_perm(ctx, cc, K, M, m, next, NULL);
 }
 
-int bl_modal_check_complete_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
-                                 cholmod_sparse *M, bl_modes *m, double next, const int *perm)
+int bl_modal_check_complete_with(bl_ctx *ctx, bl_modes *m, double next,
+                                 bl_modal_inertia_fn count, void *data)
 {
     if (m->nmodes == 0) return BL_OK;
     double last = m->lambda[0];
@@ -235,11 +235,31 @@ int bl_modal_check_complete_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse
     double s = next > last + 1e-8 * scale ? last + 0.5 * (next - last) : last + 1e-3 * scale;
     int cnt = -1, st = BL_ESINGULAR;
     for (int tries = 0; tries < 3 && st == BL_ESINGULAR; tries++) {
-        st = bl_sturm_count_perm(ctx, cc, K, M, s, BL_STURM_AUTO, perm, &cnt, NULL);
+        st = count(data, s, &cnt);
         if (st == BL_ESINGULAR) s += 1e-6 * scale;   /* s hit an eigenvalue: nudge it */
     }
     if (st) return st;
     return bl_modal_sturm_verdict(ctx, m, s, cnt, m->nmodes);
+}
+
+typedef struct serial_inertia {
+    bl_ctx *ctx;
+    cholmod_common *cc;
+    cholmod_sparse *K, *M;
+    const int *perm;
+} serial_inertia;
+
+static int serial_count(void *data, double s, int *cnt)
+{
+    serial_inertia *q = data;
+    return bl_sturm_count_perm(q->ctx, q->cc, q->K, q->M, s, BL_STURM_AUTO, q->perm, cnt, NULL);
+}
+
+int bl_modal_check_complete_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
+                                 cholmod_sparse *M, bl_modes *m, double next, const int *perm)
+{
+    serial_inertia q = {ctx, cc, K, M, perm};
+    return bl_modal_check_complete_with(ctx, m, next, serial_count, &q);
 }
 
 int bl_modal_sturm_verdict(bl_ctx *ctx, bl_modes *m, double s, int cnt, int held)

@@ -18,20 +18,12 @@ import os
 import subprocess
 import sys
 import tempfile
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "py"))
+from bl_check import check, finish_checks  # noqa: E402
 
 BIN = os.environ["BALLAST_BIN"]
 SRC = os.environ["BALLAST_SOURCE"]
 MPIEXEC = os.environ.get("BL_MPIEXEC", "mpiexec")
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL: {what}", file=sys.stderr)
 
 
 def run(args, env=None, timeout=600):
@@ -162,5 +154,4 @@ with tempfile.TemporaryDirectory(dir=os.environ.get("BALLAST_TEST_TMP")) as tmp:
     test_modal(tmp)
     test_fail_on_one(tmp)
     test_study(tmp)
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish_checks()

@@ -15,18 +15,10 @@ import subprocess
 import sys
 import tempfile
 
+from bl_check import check, finish_checks
+
 BIN = os.environ["BALLAST_BIN"]
 SRC = os.environ["BALLAST_SOURCE"]
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL: {what}", file=sys.stderr)
 
 
 SCRIPT = """
@@ -102,5 +94,4 @@ with tempfile.TemporaryDirectory() as d:
     print(f"{len(ns)} runs over about {total} allocation points: {stopped} stopped with "
           f"'out of memory', {ended} ran through, {bad} bad")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish_checks()

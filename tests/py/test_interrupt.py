@@ -22,17 +22,9 @@ import sys
 import tempfile
 import time
 
+from bl_check import check, finish_checks
+
 BIN = os.environ["BALLAST_BIN"]
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL: {what}", file=sys.stderr)
 
 
 MODEL = """
@@ -224,5 +216,4 @@ with tempfile.TemporaryDirectory() as d:
     else:
         check(False, "hist.csv exists")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish_checks()

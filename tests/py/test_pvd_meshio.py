@@ -18,17 +18,9 @@ import xml.etree.ElementTree as ET
 import meshio
 import numpy as np
 
+from bl_check import check, finish_checks
+
 BIN = os.environ["BALLAST_BIN"]
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL: {what}", file=sys.stderr)
 
 
 SCRIPT = r"""
@@ -107,8 +99,7 @@ def main():
         check(len(ds) == nf_asc, f"ASCII .pvd lists {len(ds)} datasets, {nf_asc} written")
         m0 = meshio.read(os.path.join(d, "asc", ds[0].get("file")))
         check("szz" in m0.point_data and "displacement" in m0.point_data, "ASCII frame fields")
-    print(f"{passed} passed, {failed} failed")
-    sys.exit(1 if failed else 0)
+    finish_checks()
 
 
 main()

@@ -19,17 +19,9 @@ import tempfile
 
 import pexpect
 
+from bl_check import check, finish_checks
+
 BIN = os.environ["BALLAST_BIN"]
-passed = failed = 0
-
-
-def check(cond, what):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL: {what}", file=sys.stderr)
 
 
 def expect(child, pattern, what, timeout=10):
@@ -236,5 +228,4 @@ try:
 except OSError as e:
     check(False, f"history file not written: {e}")
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish_checks()
