@@ -8,7 +8,7 @@
  *
  *   bench_modal [--cells NX NY NZ] [--modes N] [--block B] [--ncv M] [--tol T] [--[no-]purify]
  *               [--mm DIR] [--inp FILE]
- *               [--freq FILE] [--floor]
+ *               [--freq FILE] [--floor] [--sturm-beside -1|0|1]
  * Defaults: 80 x 26 x 28 cells (81*27*29 = 63 423 nodes, ~183 000 free DOF), 300 modes.
  */
 #include <stdio.h>
@@ -129,7 +129,8 @@ static int write_inp(const bl_model *m, const char *path, int nmodes)
 
 int main(int argc, char **argv)
 {
-    int n[3] = {80, 26, 28}, nmodes = 300, block = 0, ncv = 0, purify = 1, want_floor = 0;
+    int n[3] = {80, 26, 28}, nmodes = 300, block = 0, ncv = 0, purify = 1, want_floor = 0,
+        beside = 0;
     double tol = 0;
     const char *mm = NULL, *inp = NULL, *freq = NULL;
     for (int i = 1; i < argc; i++) {
@@ -140,6 +141,7 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--ncv") && i + 1 < argc) ncv = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--tol") && i + 1 < argc) tol = atof(argv[++i]);
         else if (!strcmp(argv[i], "--no-purify")) purify = 0;
+        else if (!strcmp(argv[i], "--sturm-beside") && i + 1 < argc) beside = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--purify")) purify = 2;
         else if (!strcmp(argv[i], "--mm") && i + 1 < argc) mm = argv[++i];
         else if (!strcmp(argv[i], "--inp") && i + 1 < argc) inp = argv[++i];
@@ -181,6 +183,7 @@ int main(int argc, char **argv)
     o.block = block;
     o.ncv = ncv;
     o.purify = purify;
+    o.sturm_beside = beside;
     if (tol > 0) o.tol = tol;
     bl_modal_stats s;
     double c0 = cpu_seconds();

@@ -52,7 +52,13 @@ else()
   message(STATUS "ballast: MPI backend OFF (petsc-dev/slepc-dev/MPI not found or BL_MPI=OFF)")
   bl_layer(par blbase)
 endif()
-bl_layer(modal   blpar blfe blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+# Threads: the Sturm count beside the Lanczos iteration (core/modal/sturm_async.c); its
+# helper thread caps MUMPS's OpenMP team at one thread (OpenMP's runtime, which CHOLMOD and
+# MUMPS link anyway)
+find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS C)
+bl_layer(modal   blpar blfe blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS
+                 Threads::Threads OpenMP::OpenMP_C)
 bl_layer(contact blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(mbs     blbase PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(sim     blmbs blcontact blmodal blio blfe blbase)

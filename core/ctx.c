@@ -8,9 +8,11 @@
 #include "ctx.h"
 
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #define BL_HDR 16 /* keeps 16-byte alignment of the user block */
@@ -179,6 +181,18 @@ static void account(bl_ctx *ctx, size_t add, size_t sub)
     if (add) ctx->alloc_count++;
 }
 
+void bl_mem_advise_huge(void *p, size_t size)
+{
+#ifdef MADV_HUGEPAGE
+    const uintptr_t page = (uintptr_t)2 << 20;
+    if (!p || size < BL_HUGE_MIN) return;
+    uintptr_t a = ((uintptr_t)p + page - 1) & ~(page - 1), e = ((uintptr_t)p + size) & ~(page - 1);
+    if (e > a) (void)madvise((void *)a, e - a, MADV_HUGEPAGE);   /* advice: failure is harmless */
+#else
+    (void)p, (void)size;
+#endif
+}
+
 void *bl_malloc(bl_ctx *ctx, size_t size)
 {
     if (size > (size_t)-1 - BL_HDR) {
@@ -197,6 +211,7 @@ void *bl_malloc(bl_ctx *ctx, size_t size)
     }
     memcpy(p, &size, sizeof size);
     account(ctx, size, 0);
+    bl_mem_advise_huge(p, size + BL_HDR);
     return p + BL_HDR;
 }
 
@@ -233,6 +248,7 @@ void *bl_realloc(bl_ctx *ctx, void *ptr, size_t size)
     }
     memcpy(p, &size, sizeof size);
     account(ctx, size, old); /* counted as one more allocation event */
+    bl_mem_advise_huge(p, size + BL_HDR);
     return p + BL_HDR;
 }
 

@@ -107,6 +107,13 @@ void *bl_malloc(bl_ctx *ctx, size_t size);
 void *bl_calloc(bl_ctx *ctx, size_t n, size_t size);
 void *bl_realloc(bl_ctx *ctx, void *p, size_t size);
 void bl_free(bl_ctx *ctx, void *p);
+/* Ask the kernel for transparent huge pages (2 MB) on the whole 2 MB pages inside the block
+ * [p, p + size) when it is at least BL_HUGE_MIN bytes; no effect elsewhere.  First touch of
+ * a 4 kB page costs ~15 us on the paravirtualized build machines (512 MB: 2.0 s against
+ * 0.2 s with huge pages, measured), and Debian's default THP mode is "madvise", so large
+ * arrays ask for them: bl_malloc/bl_realloc do, and so do CHOLMOD's hooks (cholmod_hooks.c). */
+#define BL_HUGE_MIN ((size_t)8 << 20)
+void bl_mem_advise_huge(void *p, size_t size);
 /* Grow the array *arr of entries of sz bytes, capacity *cap, to hold at least `need`
  * entries: the capacity doubles (from 16); new entries are NOT initialized (zeroing the
  * spare capacity would touch its pages: +2 % peak memory in bench_assembly).  Refuses with

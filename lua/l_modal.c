@@ -240,14 +240,15 @@ static void trunc_publish(lua_State *L, int idx, const bl_modal_truncation_repor
 static void stats_publish(lua_State *L, int idx, const bl_modal_stats *s)
 {
     static const char *const tn[] = {"factor", "solves", "products", "orthogonalization",
-                                     "rayleigh_ritz", "residuals", "sturm", "total"};
+                                     "rayleigh_ritz", "residuals", "sturm", "sturm_beside",
+                                     "total"};
     double tv[] = {s->t_factor, s->t_solve, s->t_mmul, s->t_orth, s->t_rr, s->t_resid,
-                   s->t_sturm, s->t_total};
+                   s->t_sturm, s->t_sturm_beside, s->t_total};
     const char *cn[] = {"rhs", "products_columns", "restarts", "second_passes", "purified",
                         "sturm_factorizations", "threads"};
     int cv[] = {s->nsolve_cols, s->nmmul_cols, s->nrestart, s->nreorth, s->purified,
                 s->nsturm, s->threads};
-    lua_createtable(L, 0, 18);
+    lua_createtable(L, 0, 19);
     for (size_t i = 0; i < sizeof tv / sizeof tv[0]; i++) {
         lua_pushnumber(L, tv[i]);
         lua_setfield(L, -2, tn[i]);

@@ -14,22 +14,29 @@
 
 #include "assembly.h"
 
+/* large blocks (the factor's values, above all) get huge pages: ctx.h bl_mem_advise_huge */
 static void *hook_malloc(size_t n)
 {
     bl_ctx *c = bl_ctx_fault_context();
-    return c && bl_ctx_fault_tick(c, 1) ? NULL : malloc(n);
+    void *p = c && bl_ctx_fault_tick(c, 1) ? NULL : malloc(n);
+    bl_mem_advise_huge(p, n);
+    return p;
 }
 
 static void *hook_calloc(size_t n, size_t sz)
 {
     bl_ctx *c = bl_ctx_fault_context();
-    return c && bl_ctx_fault_tick(c, 1) ? NULL : calloc(n, sz);
+    void *p = c && bl_ctx_fault_tick(c, 1) ? NULL : calloc(n, sz);
+    bl_mem_advise_huge(p, n * sz);   /* (calloc checked n * sz for overflow) */
+    return p;
 }
 
 static void *hook_realloc(void *p, size_t n)
 {
     bl_ctx *c = bl_ctx_fault_context();
-    return c && bl_ctx_fault_tick(c, 1) ? NULL : realloc(p, n);
+    void *q = c && bl_ctx_fault_tick(c, 1) ? NULL : realloc(p, n);
+    bl_mem_advise_huge(q, n);
+    return q;
 }
 
 void bl_cholmod_hooks(void)

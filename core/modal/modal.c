@@ -291,6 +291,57 @@ static void lz_active_T(const lz *z, double *S)
                sizeof(double) * (size_t)na);
 }
 
+/* The Sturm check beside the iteration (sturm_async.c): at a restart where the Ritz values
+ * at ascending positions 1 .. count + 1 (locked pairs and active Ritz pairs with
+ * ||Bc y|| <= 1e-6 theta_1, whose Ritz values are then accurate far below the gap) are all
+ * present and the count-th and the next are apart, its LDL^T starts in a helper thread at
+ * their midpoint, with the iteration's ordering.  The iteration goes on with one BLAS
+ * thread; the count becomes a proof only if the shift still lies inside the final gap
+ * (modal_finish). */
+typedef struct lz_est {
+    double lam;
+    int ok;
+} lz_est;
+
+static int cmp_est(const void *a, const void *b)
+{
+    double x = ((const lz_est *)a)->lam, y = ((const lz_est *)b)->lam;
+    return x < y ? -1 : x > y ? 1 : 0;
+}
+
+static int lz_sturm_launch(lz *z, const double *td, const double *BY, int na)
+{
+    bl_modal_work *w = z->w;
+    int c = w->sturm_want, tot = z->nlock + na, st = BL_OK;
+    if (c <= 0 || w->sturm_async || tot < c + 1) return BL_OK;
+    lz_est *e = bl_malloc(w->ctx, sizeof *e * (size_t)tot);
+    if (!e) return BL_ENOMEM;
+    int k = 0;
+    for (int j = 0; j < z->nlock; j++) e[k++] = (lz_est){w->sigma + 1.0 / z->th[j], 1};
+    for (int i = 0; i < na; i++)
+        if (td[i] > 0)   /* theta <= 0: not an eigenvalue above sigma (yet) */
+            e[k++] = (lz_est){w->sigma + 1.0 / td[i],
+                              cblas_dnrm2(z->b, BY + (size_t)i * z->b, 1) <= 1e-6 * z->th1};
+    qsort(e, (size_t)k, sizeof *e, cmp_est);
+    int ok = k > c;
+    for (int j = 0; ok && j <= c; j++) ok = e[j].ok;
+    if (ok && e[c].lam - e[c - 1].lam > 1e-6 * fabs(e[c].lam)) {
+        double s = 0.5 * (e[c - 1].lam + e[c].lam);
+        const int *perm = w->L && w->L->Perm && (int)w->L->n == w->n ? w->L->Perm : NULL;
+        st = bl_sturm_async_start(w->ctx, w->K, w->M, s, perm, &w->sturm_async);
+        if (!st && w->sturm_async) {
+            openblas_set_num_threads(1);   /* the other core(s) factor */
+            if (getenv("BL_MODAL_TRACE"))
+                fprintf(stderr, "Sturm LDL^T started beside the iteration at s = %.10g "
+                        "(restart %d, %d solves)\n", s, w->stats->nrestart,
+                        w->stats->nsolve_cols);
+        }
+        if (!w->sturm_async) w->sturm_want = 0;   /* no thread here: after the iteration */
+    }
+    bl_free(w->ctx, e);
+    return st;
+}
+
 /* Thick restart with locking.  Returns status; *done set when nev pairs are locked. */
 static int lz_restart(lz *z, int nev, int keep_total, double tol, int *done)
 {
@@ -313,12 +364,17 @@ static int lz_restart(lz *z, int nev, int keep_total, double tol, int *done)
     double th1 = fmax(z->nlock > 0 ? z->th[0] : 0.0, na > 0 ? fabs(td[0]) : 0.0);
     if (th1 > z->th1) z->th1 = th1;
     while (nconv < na && cblas_dnrm2(b, BY + (size_t)nconv * b, 1) <= tol * z->th1) nconv++;
+    int st = lz_sturm_launch(z, td, BY, na);
+    if (st) {
+        bl_free(w->ctx, S);
+        return st;
+    }
     int kk = keep_total - z->nlock;
     if (kk > m - b - z->nlock) kk = m - b - z->nlock;
     if (kk > na) kk = na;
     if (kk < nconv) kk = nconv;
     lz_rotate(z, Y, na, kk);
-    int st = lz_true_check(z, td, &nconv);
+    st = lz_true_check(z, td, &nconv);
     if (st) {
         bl_free(w->ctx, S);
         return st;
@@ -703,12 +759,23 @@ static int modal_finish(bl_modal_work *w, const bl_modal_opts *o, cholmod_sparse
             return st;
         }
     } else if (o->sturm && nret > 0) {
-        double t0 = bl_time_now();
-        const int *perm = w->L && w->L->Perm && w->L->n == K->nrow ? w->L->Perm : NULL;
-        st = bl_modal_check_complete_perm(w->ctx, w->cc, K, M, *out,
-                                          nret < nfound ? lam[nret] : -1, perm);
+        double t0 = bl_time_now(), se = 0;
+        int ce = -1, proved = 0;
+        /* the count made beside the iteration proves completeness when its shift lies inside
+         * the final gap (lam ascending: lam[nret - 1] is the last returned, lam[nret] the next
+         * computed); otherwise, or when it failed, the serial check at mid-gap decides */
+        if (w->sturm_async && bl_modal_work_sturm_join(w, &se, &ce) == BL_OK && nret < nfound &&
+            bl_modal_sturm_shift_ok(lam[nret - 1], lam[nret], se) && ce == nret) {
+            st = bl_modal_sturm_verdict(w->ctx, *out, se, ce, nret);
+            proved = 1;
+        }
+        if (!proved) {
+            const int *perm = w->L && w->L->Perm && w->L->n == K->nrow ? w->L->Perm : NULL;
+            st = bl_modal_check_complete_perm(w->ctx, w->cc, K, M, *out,
+                                              nret < nfound ? lam[nret] : -1, perm);
+            w->stats->nsturm++;
+        }
         w->stats->t_sturm += bl_time_now() - t0;
-        w->stats->nsturm++;
         if (st) {
             bl_modes_free(out);
             return st;
@@ -761,6 +828,7 @@ static void modal_stats_publish(bl_ctx *ctx, const bl_modal_stats *s)
     bl_ctx_stat_set(ctx, "modal.nmmul_cols", s->nmmul_cols);
     bl_ctx_stat_set(ctx, "modal.nsturm", s->nsturm);
     bl_ctx_stat_set(ctx, "modal.threads", s->threads);
+    bl_ctx_stat_set(ctx, "modal.t_sturm_beside", s->t_sturm_beside);
 }
 
 /* One line that says where the time went (unless ctx is quiet): every phase of
@@ -768,12 +836,15 @@ static void modal_stats_publish(bl_ctx *ctx, const bl_modal_stats *s)
 static void modal_stats_line(bl_ctx *ctx, FILE *out, const bl_modes *m, const bl_modal_stats *s)
 {
     if (ctx->quiet) return;
+    char beside[64] = "";
+    if (s->t_sturm_beside > 0)
+        snprintf(beside, sizeof beside, ", %.2f s of it beside the iteration", s->t_sturm_beside);
     fprintf(out ? out : stderr, "modal: %d modes in %.2f s (%d threads): factor %.2f s, %d "
             "right-hand sides %.2f s (%.2f per mode), products %.2f s, orthogonalization "
-            "%.2f s, Rayleigh-Ritz %.2f s, residuals %.2f s, Sturm %.2f s (%d LDL^T)\n",
+            "%.2f s, Rayleigh-Ritz %.2f s, residuals %.2f s, Sturm %.2f s (%d LDL^T%s)\n",
             m->nmodes, s->t_total, s->threads, s->t_factor, s->nsolve_cols, s->t_solve,
             m->nmodes > 0 ? (double)s->nsolve_cols / m->nmodes : 0.0, s->t_mmul, s->t_orth,
-            s->t_rr, s->t_resid, s->t_sturm, s->nsturm);
+            s->t_rr, s->t_resid, s->t_sturm, s->nsturm, beside);
 }
 
 static int modal_truncation_hook(bl_modal_work *w, const bl_modal_opts *o, bl_modes *m)
@@ -810,6 +881,11 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
         w->est_cols = mmax + 9 * b + 2 * (count + 1) + o->nenrich;
     }
     if ((st = bl_modal_work_factor(w, K, M, o->progress_out)) != 0) return st;
+    /* the Sturm LDL^T beside the iteration: count solves on the Lanczos path, with a
+     * second core (or asked for) */
+    if (o->sturm && w->range_n < 0 && w->n > BL_MODAL_DENSE_MAX && count < w->n &&
+        (o->sturm_beside > 0 || (o->sturm_beside == 0 && w->stats->threads >= 2)))
+        w->sturm_want = count;
     if ((st = modal_compute(w, o, count, &nfound, &lam, &X, &nret, &q)) == 0)
         st = modal_finish(w, o, K, M, lam, X, nfound, nret, &q, out);
     have_q = q.res != NULL;   /* the modes' figures are measured: only enrichment's left */

@@ -45,6 +45,9 @@ typedef struct bl_modal_opts {
                              they miss resid_tol or 1e-12; 2: always purify; 0: never (locking
                              needs resid <= resid_tol) */
     int sturm;            /* 1 (default): Sturm completeness check (an error if it fails) */
+    int sturm_beside;     /* count solves: its LDL^T in a helper thread beside the last
+                             Lanczos cycles (shift placed from the Ritz values) -- 0 (default)
+                             when OpenBLAS has >= 2 threads, 1 always, -1 never */
     const int *enrich;    /* DOF indices of unit static-correction loads (NULL = none) */
     int nenrich;
     uint64_t fingerprint; /* stored in the result (the caller's model hash) */
@@ -66,6 +69,8 @@ typedef struct bl_modal_stats {
     int nmmul_cols;       /* columns multiplied by M or K (sparse products) */
     int threads;          /* OpenBLAS threads (factorization, solves, dense products) */
     int nsturm;           /* inertia factorizations (LDL^T of K - s M) made */
+    double t_sturm_beside; /* [s] of Sturm factorization run in a thread beside the
+                              iteration (t_sturm is the time the solve waited for it) */
     int block;            /* Lanczos block size (0: dense path) */
     int nrestart;         /* thick restarts */
     int purified;         /* 1 if the purification step ran */

@@ -28,6 +28,9 @@ typedef struct bl_modal_work {
     int range_n;             /*   below it by inertia (-1: not a range solve) */
     int est_cols;            /* dense n-vectors the solve will hold (memory estimate) */
     bl_modal_stats *stats;   /* borrowed, accumulates timings */
+    int sturm_want;          /* count solve with the Sturm check beside the iteration: the
+                                count to place its shift after (0: after the iteration) */
+    struct bl_sturm_async *sturm_async;   /* that check while it runs (sturm_async.c) */
 } bl_modal_work;
 
 /* Initialize / release (the factor, workspaces, scratch). */
@@ -84,6 +87,21 @@ int bl_modal_check_complete_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse
 typedef int (*bl_modal_inertia_fn)(void *data, double s, int *cnt);
 int bl_modal_check_complete_with(bl_ctx *ctx, bl_modes *m, double next,
                                  bl_modal_inertia_fn count, void *data);
+/* The Sturm inertia count at s in a helper thread (sturm_async.c) with its own context and
+ * cholmod_common, K, M and perm read only.  *out NULL (and BL_OK) when no thread can be
+ * used here (failure injection armed, MPI without MPI_THREAD_SERIALIZED, thread creation
+ * failed): the caller counts after the iteration instead.  join waits, gives the count,
+ * the shift and the thread's run time, frees, and returns the count's status. */
+typedef struct bl_sturm_async bl_sturm_async;
+int bl_sturm_async_start(bl_ctx *ctx, cholmod_sparse *K, cholmod_sparse *M, double s,
+                         const int *perm, bl_sturm_async **out);
+int bl_sturm_async_join(bl_ctx *ctx, bl_sturm_async **a, double *s, int *count, double *t_run);
+/* 1 if a shift s placed early proves completeness of pairs ending at `last` with the next
+ * computed eigenvalue `next`: s lies in the middle 80 % of (last, next). */
+int bl_modal_sturm_shift_ok(double last, double next, double s);
+/* Wait for a Sturm count running beside the iteration and restore the BLAS threads it
+ * took (modal_work.c); returns as bl_sturm_async_join, BL_ESTATE when none runs. */
+int bl_modal_work_sturm_join(bl_modal_work *w, double *s, int *count);
 /* The Sturm verdict: cnt eigenvalues lie below s by inertia and the modes hold `held` pairs
  * below s; records sturm_count/sturm_shift in m, BL_ESTATE naming the missed or spurious
  * number when they differ. */

@@ -15,6 +15,7 @@
 #include <slepcsys.h>
 
 static int g_mpi_ours;     /* 1: we called MPI_Init (and must finalize) */
+static int g_serialized;  /* 1: MPI gave at least MPI_THREAD_SERIALIZED */
 static int g_petsc;        /* 1: SlepcInitialize done by us */
 #endif
 
@@ -52,17 +53,44 @@ int bl_par_init(bl_ctx *ctx)
     /* A process that was not started by mpirun becomes a singleton; without this Open MPI
      * forks a runtime daemon for it (0.5 s instead of 0.25 s, and a process left behind
      * when we are killed). */
-    if (!bl_par_launched()) setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+    if (!bl_par_launched()) {
+        setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+        /* a singleton talks only to itself: the ob1 point-to-point layer with the self
+         * transport.  Without these Open MPI probes its network layers (ucx, cm) at start:
+         * 0.25 s per process against 0.04 s (measured), paid by every serial Sturm check. */
+        setenv("OMPI_MCA_pml", "ob1", 0);
+        setenv("OMPI_MCA_btl", "self", 0);
+    }
     int provided = 0;
-    if (MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
+    /* SERIALIZED: the Sturm check may run MUMPS (MPI calls on MPI_COMM_SELF) in a helper
+     * thread beside the iteration, while the main thread makes no MPI call (modal.c) */
+    if (MPI_Init_thread(NULL, NULL, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS)
         return ctx ? bl_ctx_error(ctx, BL_ESTATE, "MPI: MPI_Init failed") : BL_ESTATE;
     g_mpi_ours = 1;
+    g_serialized = provided >= MPI_THREAD_SERIALIZED;
     atexit(bl_par_finalize);   /* also on os.exit and on the study's child exits */
     return BL_OK;
 #else
     return ctx ? bl_ctx_error(ctx, BL_EUNSUP, "MPI: ballast was built without MPI "
                               "(PETSc/SLEPc not found at configure time; tools/setup.sh "
                               "installs petsc-dev slepc-dev)") : BL_EUNSUP;
+#endif
+}
+
+int bl_par_threads_ok(void)
+{
+#ifdef BL_HAVE_MPI
+    int done = 0;
+    MPI_Initialized(&done);
+    if (!done) return 0;
+    if (!g_mpi_ours) {   /* started by someone else (a host program): ask */
+        int level = 0;
+        MPI_Query_thread(&level);
+        return level >= MPI_THREAD_SERIALIZED;
+    }
+    return g_serialized;
+#else
+    return 1;
 #endif
 }
 

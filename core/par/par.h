@@ -23,11 +23,15 @@ int bl_par_available(void);
 /* 1 if the environment says an MPI starter launched us (OMPI_COMM_WORLD_SIZE, PMI_SIZE,
  * PMIX_RANK, SLURM_PROCID with SLURM_NTASKS > 1...). */
 int bl_par_launched(void);
-/* Initialize MPI (MPI_Init_thread, MPI_THREAD_FUNNELED) if not done yet.  On a process not
+/* Initialize MPI (MPI_Init_thread, MPI_THREAD_SERIALIZED) if not done yet.  On a process not
  * launched by mpirun the singleton starts without a runtime daemon.  Returns BL_OK, or
  * BL_EUNSUP (build without MPI) / BL_ESTATE (MPI_Init failed) with the reason in ctx (ctx
  * may be NULL: no message). */
 int bl_par_init(bl_ctx *ctx);
+/* 1 if a helper thread may make MPI calls while the main thread makes none: MPI is
+ * initialized with at least MPI_THREAD_SERIALIZED (or the build has no MPI).  0 before
+ * bl_par_init. */
+int bl_par_threads_ok(void);
 /* PETSc + SLEPc initialized on MPI_COMM_WORLD (after bl_par_init), once per process. */
 int bl_par_petsc(bl_ctx *ctx);
 /* Finalize PETSc/SLEPc and MPI if they were started (at program exit; idempotent). */

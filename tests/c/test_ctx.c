@@ -96,10 +96,62 @@ static void test_alloc(void)
     bl_ctx_free(&c);
 }
 
+/* kB of transparent huge pages backing the mapping that holds p (/proc/self/smaps), -1 if
+ * the mapping was not found */
+static long huge_kb_at(const void *p)
+{
+    FILE *f = fopen("/proc/self/smaps", "r");
+    if (!f) return -1;
+    char line[512];
+    int in = 0;
+    long kb = -1;
+    while (fgets(line, sizeof line, f)) {
+        unsigned long lo, hi;
+        if (sscanf(line, "%lx-%lx ", &lo, &hi) == 2 && strchr(line, '-') < strchr(line, ' '))
+            in = (uintptr_t)p >= lo && (uintptr_t)p < hi;
+        else if (in && sscanf(line, "AnonHugePages: %ld kB", &kb) == 1)
+            break;
+    }
+    fclose(f);
+    return kb;
+}
+
+/* bl_malloc asks for huge pages on large blocks (ctx.h bl_mem_advise_huge): where the kernel
+ * offers them on request (THP "madvise" or "always", as on Debian 12), a touched 64 MB
+ * block is backed by them; a small block is left alone.  Under AddressSanitizer the blocks
+ * come from its own allocator and only the contents are checked. */
+static void test_huge_pages(void)
+{
+    bl_ctx *c = bl_ctx_new();
+    size_t n = (size_t)64 << 20;
+    unsigned char *big = bl_malloc(c, n);
+    ASSERT_TRUE(big != NULL);
+    if (!big) return;
+    memset(big, 7, n);
+    ASSERT_TRUE(big[0] == 7 && big[n - 1] == 7);
+    char mode[128] = "";
+    FILE *f = fopen("/sys/kernel/mm/transparent_hugepage/enabled", "r");
+    if (f) {
+        if (!fgets(mode, sizeof mode, f)) mode[0] = 0;
+        fclose(f);
+    }
+    int offered = strstr(mode, "[madvise]") || strstr(mode, "[always]");
+#if defined(__SANITIZE_ADDRESS__)
+    offered = 0;
+#endif
+    long kb = huge_kb_at(big + n / 2);
+    printf("THP mode: %s64 MB block: %ld kB in huge pages\n", mode, kb);
+    if (offered) ASSERT_TRUE(kb >= 32 * 1024);   /* at least half of the block */
+    bl_free(c, big);
+    ASSERT_EQ_INT(c->alloc_current, 0);
+    bl_ctx_free(&c);
+}
+
 int main(void)
 {
     test_messages();
     test_interrupt_and_stats();
     test_alloc();
+    test_huge_pages();
     return BL_TEST_END();
 }

@@ -13,6 +13,7 @@
 
 #include "bl_test.h"
 #include "modal.h"
+#include "modal_internal.h"   /* bl_modal_sturm_shift_ok */
 #include "test_modal_mats.h"
 
 static cholmod_common cc;
@@ -261,6 +262,18 @@ static void test_range_inertia(void)
     trip_free(&tm);
 }
 
+/* Frees the two solutions of a comparison and their pencil. */
+static void release_pair(bl_modes *m[2], cholmod_sparse **K, cholmod_sparse **M, trip *tk,
+                         trip *tm)
+{
+    bl_modes_free(&m[0]);
+    bl_modes_free(&m[1]);
+    cholmod_free_sparse(K, &cc);
+    cholmod_free_sparse(M, &cc);
+    trip_free(tk);
+    trip_free(tm);
+}
+
 /* One thread or two (OpenBLAS in the factorization, solves, Gram-Schmidt and Rayleigh-Ritz): the same modes -- eigenvalues to rounding, eigenvectors equal up to
  * sign, the same Sturm count. */
 static void test_threads(void)
@@ -300,12 +313,58 @@ static void test_threads(void)
                checked);
     }
     openblas_set_num_threads(1);
-    bl_modes_free(&m[0]);
-    bl_modes_free(&m[1]);
-    cholmod_free_sparse(&K, &cc);
-    cholmod_free_sparse(&M, &cc);
-    trip_free(&tk);
-    trip_free(&tm);
+    release_pair(m, &K, &M, &tk, &tm);
+}
+
+/* The Sturm check beside the iteration (sturm_async.c): forced on, on one BLAS thread, the
+ * inertia LDL^T runs in a helper thread from the restart where the shift can be placed; the
+ * modes are those of the check after the iteration, the count is the same, one LDL^T is
+ * made, and the shift it used lies inside the final gap.  On the 3D grid the count-th
+ * eigenvalue belongs to a cluster: a shift placed early could fall outside the gap of the
+ * extended set, and the result must still be proved (early count or the serial fallback). */
+static void test_sturm_beside(void)
+{
+    ASSERT_TRUE(bl_modal_sturm_shift_ok(1.0, 2.0, 1.5));
+    ASSERT_TRUE(bl_modal_sturm_shift_ok(1.0, 2.0, 1.1));
+    ASSERT_TRUE(!bl_modal_sturm_shift_ok(1.0, 2.0, 1.05));
+    ASSERT_TRUE(!bl_modal_sturm_shift_ok(1.0, 2.0, 1.95));
+    ASSERT_TRUE(!bl_modal_sturm_shift_ok(1.0, 2.0, 0.9));
+    ASSERT_TRUE(!bl_modal_sturm_shift_ok(2.0, 2.0, 2.0));
+    for (int fx = 0; fx < 2; fx++) {
+        trip tk, tm;
+        if (fx == 0) rod1d(20000, 0, 0, &tk, &tm);
+        else tensor_pair(3, 16, &tk, &tm);
+        cholmod_sparse *K = trip_to_sparse(&tk, &cc), *M = trip_to_sparse(&tm, &cc);
+        bl_modes *m[2] = {NULL, NULL};
+        bl_modal_stats s[2];
+        for (int b = 0; b < 2; b++) {
+            bl_modal_opts o;
+            bl_modal_opts_default(&o);
+            o.count = fx == 0 ? 30 : 50;
+            o.sturm_beside = b ? 1 : -1;
+            ASSERT_EQ_INT(bl_modal_solve(ctx, &cc, K, M, &o, &m[b], &s[b]), 0);
+        }
+        if (m[0] && m[1]) {
+            ASSERT_EQ_INT(s[0].nsturm, 1);
+            ASSERT_EQ_INT(s[1].nsturm, 1);
+            ASSERT_TRUE(s[0].t_sturm_beside == 0);
+            if (fx == 0) ASSERT_TRUE(s[1].t_sturm_beside > 0);   /* it did run beside */
+            ASSERT_EQ_INT(m[1]->nmodes, m[0]->nmodes);
+            ASSERT_EQ_INT(m[1]->sturm_count, m[1]->nmodes);
+            ASSERT_EQ_INT(m[0]->sturm_count, m[0]->nmodes);
+            double last = m[1]->lambda[m[1]->nmodes - 1], ref[128];
+            if (fx == 0)
+                for (int k = 0; k <= m[1]->nmodes; k++) ref[k] = rod1d_lambda(k + 1, 1.0 / 20001, 0);
+            else tensor_lambdas(3, 16, m[1]->nmodes + 1, ref);
+            ASSERT_TRUE(m[1]->sturm_shift > last && m[1]->sturm_shift < ref[m[1]->nmodes]);
+            for (int k = 0; k < m[0]->nmodes && k < m[1]->nmodes; k++)
+                ASSERT_NEAR(m[1]->lambda[k], m[0]->lambda[k], 1e-12);
+            printf("Sturm beside (%s): %d modes, shift %.6g (after: %.6g), %.3f s beside, "
+                   "waited %.3f s\n", fx == 0 ? "bar" : "3D grid", m[1]->nmodes,
+                   m[1]->sturm_shift, m[0]->sturm_shift, s[1].t_sturm_beside, s[1].t_sturm);
+        }
+        release_pair(m, &K, &M, &tk, &tm);
+    }
 }
 
 /* With static corrections the modes keep the figures measured while locking and only the
@@ -358,6 +417,7 @@ int main(void)
     test_range();
     test_range_inertia();
     test_threads();
+    test_sturm_beside();
     test_enrich_figures();
     test_free_shift(2000);
     test_free_shift(300);
