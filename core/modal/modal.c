@@ -411,11 +411,12 @@ static int lz_restart(lz *z, int nev, int keep_total, double tol, int *done)
  * eigenpairs of the active projected operator are computed (dsyevr, index range) and the
  * locking test ||Bc y|| <= tol theta_1 of lz_restart applied to them.  Lets the last cycle
  * end as soon as it has done its work instead of filling the whole basis. */
-static int lz_peek(lz *z, int nev, double tol, int *ready)
+static int lz_peek(lz *z, int nev, double tol, int *ready, int *nok)
 {
     bl_modal_work *w = z->w;
     int na = z->ncur - z->nlock, need = nev - z->nlock, b = z->b, nf = 0;
     *ready = need <= 0;
+    *nok = 0;
     if (need <= 0 || need > na) return BL_OK;
     double t0 = bl_time_now();
     size_t sz = (size_t)na * na + (size_t)na * need + (size_t)b * need + na;
@@ -439,6 +440,7 @@ static int lz_peek(lz *z, int nev, double tol, int *ready)
         int ok = 0;   /* ascending: the largest theta is the last column */
         while (ok < need && cblas_dnrm2(b, BY + (size_t)(need - 1 - ok) * b, 1) <= tol * th1) ok++;
         *ready = ok == need;
+        *nok = ok;
     }
     bl_free(w->ctx, S);
     bl_free(w->ctx, sup);
@@ -506,12 +508,18 @@ static int lz_run(lz *z, const bl_modal_opts *o, int nev, int start)
             double f = (double)(z->ncur - c0) / (z->mmax - c0);
             if (++nb % gap == 0 && (f >= 0.5 || nev - z->nlock <= f * z->last_nconv)) {
                 double tp = bl_time_now();
-                if ((st = lz_peek(z, nev, tol, &ready)) != 0) {
+                int nok = 0;
+                if ((st = lz_peek(z, nev, tol, &ready, &nok)) != 0) {
                     bl_progress_end(&pr);
                     return st;
                 }
                 tp = bl_time_now() - tp;
                 gap = tb > 0 && tp / tb > 2 ? (int)ceil(tp / tb) : 2;
+                /* and no sooner than a block per b pairs still short: pairs pass the test
+                 * a few per block (main job, 300 modes: 10 peeks of the first cycle, 0.6 s,
+                 * while 180 pairs were missing) */
+                int shortb = (nev - z->nlock - nok) / z->b;
+                if (shortb > gap) gap = shortb;
                 nb = 0;
             }
         }

@@ -64,8 +64,12 @@ int bl_modal_residuals_from(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
         }
         cblas_dgemm(CblasColMajor, CblasTrans, CblasNoTrans, nc, k, n, 1.0, m->phi, n, MX, n,
                     0.0, G, nc);
+        /* the upper triangle (i <= j) of the symmetric Phi^T M Phi, each pair once: the
+         * entries the locking test measures (modal.c lz_true_check), so kept and fresh
+         * figures are the same numbers; a lower entry differs from its mirror only by
+         * rounding of the two products (~1e-5 of a 1e-13 figure) */
         for (int j = 0; j < k; j++)
-            for (int i = 0; i < nc; i++)
+            for (int i = 0; i <= j0 + j; i++)
                 err = fmax(err, fabs(G[i + (size_t)j * nc] - (i == j0 + j ? 1.0 : 0.0)));
     }
     if (!st) m->orth_err = err;
