@@ -657,6 +657,12 @@ static int modal_lanczos(bl_modal_work *w, const bl_modal_opts *o, int count, in
     if (!st && open < 0) st = BL_ENOMEM;
     int *order = st ? NULL : bl_malloc(w->ctx, sizeof(int) * (size_t)(z.nlock > 0 ? z.nlock : 1));
     if (!st && !order) st = BL_ENOMEM;
+    /* a Sturm count still running beside ends before the sorted copies of the pairs are
+     * made: its MUMPS workspace and those copies never coexist (183 708 DOF / 300 modes:
+     * peak 4.23 GB when the count ended 0.4 s after the iteration, 3.80 GB otherwise) */
+    double tw = bl_time_now();
+    bl_modal_work_sturm_join(w);
+    w->stats->t_sturm += bl_time_now() - tw;
     if (!st) st = bl_modal_sort_ritz(w, z.V, z.th, z.nlock, nfound, lam, X, order);
     if (!st) st = modal_q_from_lz(w, &z, order, *nfound, q);
     bl_free(w->ctx, order);
@@ -767,14 +773,17 @@ static int modal_finish(bl_modal_work *w, const bl_modal_opts *o, cholmod_sparse
             return st;
         }
     } else if (o->sturm && nret > 0) {
-        double t0 = bl_time_now(), se = 0;
-        int ce = -1, proved = 0;
-        /* the count made beside the iteration proves completeness when its shift lies inside
-         * the final gap (lam ascending: lam[nret - 1] is the last returned, lam[nret] the next
-         * computed); otherwise, or when it failed, the serial check at mid-gap decides */
-        if (w->sturm_async && bl_modal_work_sturm_join(w, &se, &ce) == BL_OK && nret < nfound &&
-            bl_modal_sturm_shift_ok(lam[nret - 1], lam[nret], se) && ce == nret) {
-            st = bl_modal_sturm_verdict(w->ctx, *out, se, ce, nret);
+        double t0 = bl_time_now();
+        int proved = 0;
+        /* the count made beside the iteration (ended before the pairs were sorted) proves
+         * completeness when its shift lies inside the final gap (lam ascending: lam[nret - 1]
+         * is the last returned, lam[nret] the next computed); otherwise, or when it failed,
+         * the serial check at mid-gap decides */
+        bl_modal_work_sturm_join(w);
+        if (w->sturm_have && w->sturm_status == BL_OK && nret < nfound &&
+            bl_modal_sturm_shift_ok(lam[nret - 1], lam[nret], w->sturm_s) &&
+            w->sturm_cnt == nret) {
+            st = bl_modal_sturm_verdict(w->ctx, *out, w->sturm_s, w->sturm_cnt, nret);
             proved = 1;
         }
         if (!proved) {

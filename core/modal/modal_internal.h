@@ -31,6 +31,9 @@ typedef struct bl_modal_work {
     int sturm_want;          /* count solve with the Sturm check beside the iteration: the
                                 count to place its shift after (0: after the iteration) */
     struct bl_sturm_async *sturm_async;   /* that check while it runs (sturm_async.c) */
+    int sturm_have;          /* 1: it ended, with status sturm_status and sturm_cnt */
+    int sturm_status, sturm_cnt;          /*   eigenvalues below sturm_s */
+    double sturm_s;
 } bl_modal_work;
 
 /* Initialize / release (the factor, workspaces, scratch). */
@@ -99,9 +102,10 @@ int bl_sturm_async_join(bl_ctx *ctx, bl_sturm_async **a, double *s, int *count, 
 /* 1 if a shift s placed early proves completeness of pairs ending at `last` with the next
  * computed eigenvalue `next`: s lies in the middle 80 % of (last, next). */
 int bl_modal_sturm_shift_ok(double last, double next, double s);
-/* Wait for a Sturm count running beside the iteration and restore the BLAS threads it
- * took (modal_work.c); returns as bl_sturm_async_join, BL_ESTATE when none runs. */
-int bl_modal_work_sturm_join(bl_modal_work *w, double *s, int *count);
+/* Wait for a Sturm count running beside the iteration (no-op when none runs), record its
+ * outcome in w (sturm_have, sturm_status, sturm_s, sturm_cnt) and restore the BLAS threads
+ * it took (modal_work.c). */
+void bl_modal_work_sturm_join(bl_modal_work *w);
 /* The Sturm verdict: cnt eigenvalues lie below s by inertia and the modes hold `held` pairs
  * below s; records sturm_count/sturm_shift in m, BL_ESTATE naming the missed or spurious
  * number when they differ. */

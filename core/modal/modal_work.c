@@ -29,20 +29,21 @@ void bl_modal_work_init(bl_modal_work *w, bl_ctx *ctx, cholmod_common *cc, int n
     w->stats = stats;
 }
 
-int bl_modal_work_sturm_join(bl_modal_work *w, double *s, int *count)
+void bl_modal_work_sturm_join(bl_modal_work *w)
 {
-    if (!w->sturm_async) return BL_ESTATE;
+    if (!w->sturm_async) return;
     double t_run = 0;
-    int st = bl_sturm_async_join(w->ctx, &w->sturm_async, s, count, &t_run);
+    w->sturm_status = bl_sturm_async_join(w->ctx, &w->sturm_async, &w->sturm_s, &w->sturm_cnt,
+                                          &t_run);
+    w->sturm_have = 1;
     openblas_set_num_threads(w->stats->threads);   /* the iteration ran on one beside it */
     w->stats->t_sturm_beside += t_run;
     w->stats->nsturm++;
-    return st;
 }
 
 void bl_modal_work_free(bl_modal_work *w)
 {
-    if (w->sturm_async) (void)bl_modal_work_sturm_join(w, NULL, NULL);   /* error paths */
+    bl_modal_work_sturm_join(w);   /* error paths: a count still running */
     if (w->L) cholmod_free_factor(&w->L, w->cc);
     if (w->X) cholmod_free_dense(&w->X, w->cc);
     if (w->Y) cholmod_free_dense(&w->Y, w->cc);
