@@ -298,33 +298,22 @@ static void lz_active_T(const lz *z, double *S)
  * their midpoint, with the iteration's ordering.  The iteration goes on with one BLAS
  * thread; the count becomes a proof only if the shift still lies inside the final gap
  * (modal_finish). */
-typedef struct lz_est {
-    double lam;
-    int ok;
-} lz_est;
-
-static int cmp_est(const void *a, const void *b)
-{
-    double x = ((const lz_est *)a)->lam, y = ((const lz_est *)b)->lam;
-    return x < y ? -1 : x > y ? 1 : 0;
-}
-
 static int lz_sturm_launch(lz *z, const double *td, const double *BY, int na)
 {
     bl_modal_work *w = z->w;
     int c = w->sturm_want, tot = z->nlock + na, st = BL_OK;
-    if (c <= 0 || w->sturm_async || tot < c + 1) return BL_OK;
-    lz_est *e = bl_malloc(w->ctx, sizeof *e * (size_t)tot);
+    if (c <= 0 || tot < c + 1) return BL_OK;
+    bl_modal_lam_idx *e = bl_malloc(w->ctx, sizeof *e * (size_t)tot);   /* idx: 1 = accurate */
     if (!e) return BL_ENOMEM;
     int k = 0;
-    for (int j = 0; j < z->nlock; j++) e[k++] = (lz_est){w->sigma + 1.0 / z->th[j], 1};
+    for (int j = 0; j < z->nlock; j++) e[k++] = (bl_modal_lam_idx){w->sigma + 1.0 / z->th[j], 1};
     for (int i = 0; i < na; i++)
         if (td[i] > 0)   /* theta <= 0: not an eigenvalue above sigma (yet) */
-            e[k++] = (lz_est){w->sigma + 1.0 / td[i],
-                              cblas_dnrm2(z->b, BY + (size_t)i * z->b, 1) <= 1e-6 * z->th1};
-    qsort(e, (size_t)k, sizeof *e, cmp_est);
+            e[k++] = (bl_modal_lam_idx){w->sigma + 1.0 / td[i],
+                                        cblas_dnrm2(z->b, BY + (size_t)i * z->b, 1) <= 1e-6 * z->th1};
+    qsort(e, (size_t)k, sizeof *e, bl_modal_cmp_lam);
     int ok = k > c;
-    for (int j = 0; ok && j <= c; j++) ok = e[j].ok;
+    for (int j = 0; ok && j <= c; j++) ok = e[j].idx;
     if (ok && e[c].lam - e[c - 1].lam > 1e-6 * fabs(e[c].lam)) {
         double s = 0.5 * (e[c - 1].lam + e[c].lam);
         const int *perm = w->L && w->L->Perm && (int)w->L->n == w->n ? w->L->Perm : NULL;
@@ -336,7 +325,7 @@ static int lz_sturm_launch(lz *z, const double *td, const double *BY, int na)
                         "(restart %d, %d solves)\n", s, w->stats->nrestart,
                         w->stats->nsolve_cols);
         }
-        if (!w->sturm_async) w->sturm_want = 0;   /* no thread here: after the iteration */
+        w->sturm_want = 0;   /* one attempt: started, or (no thread here) after the iteration */
     }
     bl_free(w->ctx, e);
     return st;
@@ -775,11 +764,10 @@ static int modal_finish(bl_modal_work *w, const bl_modal_opts *o, cholmod_sparse
     } else if (o->sturm && nret > 0) {
         double t0 = bl_time_now();
         int proved = 0;
-        /* the count made beside the iteration (ended before the pairs were sorted) proves
-         * completeness when its shift lies inside the final gap (lam ascending: lam[nret - 1]
-         * is the last returned, lam[nret] the next computed); otherwise, or when it failed,
-         * the serial check at mid-gap decides */
-        bl_modal_work_sturm_join(w);
+        /* the count made beside the iteration (joined in modal_lanczos before the pairs were
+         * sorted) proves completeness when its shift lies inside the final gap (lam
+         * ascending: lam[nret - 1] is the last returned, lam[nret] the next computed);
+         * otherwise, or when it failed, the serial check at mid-gap decides */
         if (w->sturm_have && w->sturm_status == BL_OK && nret < nfound &&
             bl_modal_sturm_shift_ok(lam[nret - 1], lam[nret], w->sturm_s) &&
             w->sturm_cnt == nret) {

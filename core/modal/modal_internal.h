@@ -66,6 +66,13 @@ int bl_modal_symeig(double *G, int k, double *s, double *U);
 int bl_modal_symeig_desc(double *G, int k, double *s, double *U);
 /* Fill n x k with uniform(-0.5, 0.5) numbers from w->rng. */
 void bl_modal_random(bl_modal_work *w, double *X, int n, int k);
+/* An eigenvalue with an integer tag (its column, or a flag), and the ascending order of
+ * such pairs by lambda for qsort. */
+typedef struct bl_modal_lam_idx {
+    double lam;
+    int idx;
+} bl_modal_lam_idx;
+int bl_modal_cmp_lam(const void *a, const void *b);
 /* From nlock locked Ritz pairs (theta, columns of V): lambda = sigma + 1/theta ascending and
  * copies of the vectors.  *lam, *X allocated with bl_malloc (caller frees); order (nlock,
  * may be NULL) gets the V column of each sorted pair. */

@@ -289,21 +289,16 @@ void bl_modal_random(bl_modal_work *w, double *X, int n, int k)
     w->rng = x;
 }
 
-typedef struct lam_idx {
-    double lam;
-    int idx;
-} lam_idx;
-
-static int cmp_lam(const void *a, const void *b)
+int bl_modal_cmp_lam(const void *a, const void *b)
 {
-    double x = ((const lam_idx *)a)->lam, y = ((const lam_idx *)b)->lam;
+    double x = ((const bl_modal_lam_idx *)a)->lam, y = ((const bl_modal_lam_idx *)b)->lam;
     return x < y ? -1 : x > y ? 1 : 0;
 }
 
 int bl_modal_sort_ritz(bl_modal_work *w, const double *V, const double *th, int nlock,
                        int *nfound, double **lam, double **X, int *order)
 {
-    lam_idx *li = bl_malloc(w->ctx, sizeof(lam_idx) * (size_t)(nlock > 0 ? nlock : 1));
+    bl_modal_lam_idx *li = bl_malloc(w->ctx, sizeof *li * (size_t)(nlock > 0 ? nlock : 1));
     *lam = bl_malloc(w->ctx, sizeof(double) * (size_t)(nlock > 0 ? nlock : 1));
     *X = bl_malloc(w->ctx, sizeof(double) * (size_t)w->n * (nlock > 0 ? nlock : 1));
     if (!li || !*lam || !*X) {
@@ -317,7 +312,7 @@ int bl_modal_sort_ritz(bl_modal_work *w, const double *V, const double *th, int 
         li[j].lam = w->sigma + 1.0 / th[j];   /* lambda = sigma + 1/theta */
         li[j].idx = j;
     }
-    qsort(li, (size_t)nlock, sizeof *li, cmp_lam);
+    qsort(li, (size_t)nlock, sizeof *li, bl_modal_cmp_lam);
     for (int j = 0; j < nlock; j++) {
         (*lam)[j] = li[j].lam;
         if (order) order[j] = li[j].idx;

@@ -15,7 +15,6 @@
 #include <slepcsys.h>
 
 static int g_mpi_ours;     /* 1: we called MPI_Init (and must finalize) */
-static int g_serialized;  /* 1: MPI gave at least MPI_THREAD_SERIALIZED */
 static int g_petsc;        /* 1: SlepcInitialize done by us */
 #endif
 
@@ -67,7 +66,6 @@ int bl_par_init(bl_ctx *ctx)
     if (MPI_Init_thread(NULL, NULL, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS)
         return ctx ? bl_ctx_error(ctx, BL_ESTATE, "MPI: MPI_Init failed") : BL_ESTATE;
     g_mpi_ours = 1;
-    g_serialized = provided >= MPI_THREAD_SERIALIZED;
     atexit(bl_par_finalize);   /* also on os.exit and on the study's child exits */
     return BL_OK;
 #else
@@ -83,12 +81,9 @@ int bl_par_threads_ok(void)
     int done = 0;
     MPI_Initialized(&done);
     if (!done) return 0;
-    if (!g_mpi_ours) {   /* started by someone else (a host program): ask */
-        int level = 0;
-        MPI_Query_thread(&level);
-        return level >= MPI_THREAD_SERIALIZED;
-    }
-    return g_serialized;
+    int level = 0;   /* what MPI_Init_thread gave, ours or a host program's */
+    MPI_Query_thread(&level);
+    return level >= MPI_THREAD_SERIALIZED;
 #else
     return 1;
 #endif
