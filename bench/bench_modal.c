@@ -8,7 +8,10 @@
  *
  *   bench_modal [--cells NX NY NZ] [--modes N] [--block B] [--ncv M] [--tol T] [--[no-]purify]
  *               [--mm DIR] [--inp FILE]
- *               [--freq FILE] [--floor] [--sturm-beside -1|0|1]
+ *               [--freq FILE] [--floor] [--sturm-beside -1|0|1] [--range FMIN FMAX]
+ *               [--band -1|0|1]
+ * --range solves for every mode in [FMIN, FMAX] Hz instead of --modes; --band picks where
+ * its shift goes (bl_modal_opts.band: -1 below the spectrum, 1 inside the band, 0 auto).
  * Defaults: 80 x 26 x 28 cells (81*27*29 = 63 423 nodes, ~183 000 free DOF), 300 modes.
  */
 #include <stdio.h>
@@ -117,21 +120,27 @@ static int write_freq(const bl_modes *md, const char *path)
     return fclose(f);
 }
 
-/* .inp of the mesh plus a *FREQUENCY step for ccx. */
-static int write_inp(const bl_model *m, const char *path, int nmodes)
+/* .inp of the mesh plus a *FREQUENCY step for ccx: nmodes, or for a range (fmax > 0) the
+ * data line "nev, fmin, fmax" -- ccx then shifts to fmin and keeps the frequencies in the
+ * range, so nev must cover every mode nearer fmin than the range's top (the caller passes
+ * the count below fmax). */
+static int write_inp(const bl_model *m, const char *path, int nmodes, double fmin, double fmax)
 {
     if (bl_io_write_inp(m, path) != 0) return -1;
     FILE *f = fopen(path, "a");
     if (!f) return -1;
-    fprintf(f, "*STEP\n*FREQUENCY,SOLVER=SPOOLES\n%d\n*END STEP\n", nmodes);
+    if (fmax > 0)
+        fprintf(f, "*STEP\n*FREQUENCY,SOLVER=SPOOLES\n%d, %.9g, %.9g\n*END STEP\n", nmodes,
+                fmin, fmax);
+    else fprintf(f, "*STEP\n*FREQUENCY,SOLVER=SPOOLES\n%d\n*END STEP\n", nmodes);
     return fclose(f);
 }
 
 int main(int argc, char **argv)
 {
     int n[3] = {80, 26, 28}, nmodes = 300, block = 0, ncv = 0, purify = 1, want_floor = 0,
-        beside = 0;
-    double tol = 0;
+        beside = 0, band = 0;
+    double tol = 0, fmin = 0, fmax = 0;
     const char *mm = NULL, *inp = NULL, *freq = NULL;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--cells") && i + 3 < argc) {
@@ -143,6 +152,10 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--no-purify")) purify = 0;
         else if (!strcmp(argv[i], "--sturm-beside") && i + 1 < argc) beside = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--purify")) purify = 2;
+        else if (!strcmp(argv[i], "--range") && i + 2 < argc) {
+            fmin = atof(argv[++i]);
+            fmax = atof(argv[++i]);
+        } else if (!strcmp(argv[i], "--band") && i + 1 < argc) band = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--mm") && i + 1 < argc) mm = argv[++i];
         else if (!strcmp(argv[i], "--inp") && i + 1 < argc) inp = argv[++i];
         else if (!strcmp(argv[i], "--freq") && i + 1 < argc) freq = argv[++i];
@@ -167,7 +180,8 @@ int main(int argc, char **argv)
     }
     printf("model: %d nodes, %d hex8, %d free DOF; assembly %.2f s\n", m->nnodes, m->nel,
            a->dof->neq, t_asm);
-    if (inp && write_inp(m, inp, nmodes) != 0) fprintf(stderr, "bench_modal: writing %s failed\n", inp);
+    if (inp && !(fmax > 0) && write_inp(m, inp, nmodes, 0, 0) != 0)
+        fprintf(stderr, "bench_modal: writing %s failed\n", inp);
     if (mm) {
         char p[4096];
         snprintf(p, sizeof p, "%s/K.mtx", mm);
@@ -184,6 +198,12 @@ int main(int argc, char **argv)
     o.ncv = ncv;
     o.purify = purify;
     o.sturm_beside = beside;
+    o.band = band;
+    if (fmax > 0) {
+        o.count = 0;
+        o.fmin = fmin;
+        o.fmax = fmax;
+    }
     if (tol > 0) o.tol = tol;
     bl_modal_stats s;
     double c0 = cpu_seconds();
@@ -193,10 +213,13 @@ int main(int argc, char **argv)
         return 1;
     }
     double cpu = cpu_seconds() - c0, rmax = 0;
+    if (inp && fmax > 0 && write_inp(m, inp, md->sturm_count + 1, fmin, fmax) != 0)
+        fprintf(stderr, "bench_modal: writing %s failed\n", inp);
     for (int j = 0; j < md->nmodes; j++) rmax = rmax > md->resid[j] ? rmax : md->resid[j];
     printf("ballast modal: %d modes, f1 = %.6f Hz, f%d = %.6f Hz\n", md->nmodes, md->freq[0],
            md->nmodes, md->freq[md->nmodes - 1]);
-    printf("  %-34s %10.2f s\n", "factorization (supernodal LL')", s.t_factor);
+    printf("  %-34s %10.2f s\n", s.band ? "factorization (MUMPS LDL', in band)" :
+           "factorization (supernodal LL')", s.t_factor);
     printf("  %-34s %10.2f s  (%d right-hand sides)\n", "block solves", s.t_solve, s.nsolve_cols);
     printf("  %-34s %10.2f s  (%d second passes)\n", "M-orthogonalization (BCGS2)", s.t_orth,
            s.nreorth);

@@ -8,12 +8,14 @@
 # bench_modal on the same matrix: --floor).
 #
 #   bench/modal.sh [--build DIR] [--cells NX NY NZ] [--modes N] [--threads T] [--no-ccx]
-#                  [--no-scipy]
+#                  [--no-scipy] [--range FMIN FMAX [--band B]]
+#   --range: every mode in [FMIN, FMAX] Hz instead of --modes (ccx: *FREQUENCY nev, FMIN, FMAX;
+#   SciPy is skipped); --band -1|0|1 where ballast puts its shift (docs/api/modal.md)
 #   default: 80 x 26 x 28 hex8 cells (~63 000 nodes, ~183 000 DOF), 300 modes, T = nproc
 # Env: PEER_TIMEOUT (s, default 3600) bounds each peer.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="$here/build"; cells=(80 26 28); modes=300; ccx=1; scipy=1; threads=$(nproc)
+build="$here/build"; cells=(80 26 28); modes=300; ccx=1; scipy=1; threads=$(nproc); range=(); band=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build="$2"; shift 2 ;;
@@ -22,6 +24,8 @@ while [ $# -gt 0 ]; do
     --threads) threads="$2"; shift 2 ;;
     --no-ccx) ccx=0; shift ;;
     --no-scipy) scipy=0; shift ;;
+    --range) range=(--range "$2" "$3"); scipy=0; shift 3 ;;
+    --band) band=(--band "$2"); shift 2 ;;
     *) echo "modal.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -34,7 +38,9 @@ cpu() { awk '/User time|System time/ {s += $NF} END {printf "%.2f", s}' "$1"; }
 wall() { awk '/Elapsed \(wall clock\)/ {n=split($8,a,":"); s=0; for(i=1;i<=n;i++) s=s*60+a[i]; printf "%.2f", s}' "$1"; }
 
 echo "== ballast (${cells[*]} cells, $modes modes, $threads threads) in $out"
-/usr/bin/time -v "$build/bench/bench_modal" --cells "${cells[@]}" --modes "$modes" --floor \
+floor=(--floor); [ ${#range[@]} -gt 0 ] && floor=()   # the floor is defined for count solves
+/usr/bin/time -v "$build/bench/bench_modal" --cells "${cells[@]}" --modes "$modes" "${floor[@]}" \
+  "${range[@]}" "${band[@]}" \
   --mm "$out" --inp "$out/slab.inp" --freq "$out/ballast.freq" 2> "$out/ballast.time" \
   | tee "$out/ballast.log"
 rows=("ballast (solve)|$(awk '/^BENCH ballast/ {print $3}' "$out/ballast.log")|$(awk '/^BENCH ballast/ {print $6}' "$out/ballast.log")|$(rss "$out/ballast.time")|0")
@@ -50,7 +56,7 @@ fi
 if [ "$ccx" = 1 ]; then
   echo "== ccx *FREQUENCY"
   if (cd "$out" && timeout "$tmo" /usr/bin/time -v ccx -i slab > ccx.log 2> ccx.time); then
-    /usr/bin/python3 "$peer" ccxdat "$out/slab.dat" "$modes" "$out/ccx.freq"
+    /usr/bin/python3 "$peer" ccxdat "$out/slab.dat" 100000 "$out/ccx.freq" "${range[@]:1}"
     d=$(/usr/bin/python3 "$peer" compare "$out/ballast.freq" "$out/ccx.freq" | cut -d' ' -f1)
     rows+=("ccx 2.20 (whole run)|$(wall "$out/ccx.time")|$(cpu "$out/ccx.time")|$(rss "$out/ccx.time")|$d")
   else rows+=("ccx 2.20|failed/timeout ${tmo}s|-|-|-"); fi

@@ -3,7 +3,9 @@
 
   modal_peer.py scipy K.mtx M.mtx NMODES OUT.freq   SciPy eigsh shift-invert (sigma = 0,
                                                     ARPACK + SuperLU), prints a BENCH line
-  modal_peer.py ccxdat JOB.dat NMODES OUT.freq      frequencies [Hz] from a ccx .dat
+  modal_peer.py ccxdat JOB.dat NMODES OUT.freq [FMIN FMAX]
+                                                    frequencies [Hz] from a ccx .dat (only
+                                                    those in [FMIN, FMAX] when given)
   modal_peer.py compare REF.freq OTHER.freq         largest relative frequency difference
 """
 import resource
@@ -27,7 +29,7 @@ def scipy_peer(kf, mf, n, out):
     print(f"BENCH scipy {t:.3f} {rss:.1f} nan {c:.3f}")
 
 
-def ccx_dat(dat, n, out):
+def ccx_dat(dat, n, out, fmin=None, fmax=None):
     f, mode, skip = [], 0, 0
     for line in open(dat):
         if "E I G E N V A L U E   O U T P U T" in line:
@@ -40,7 +42,9 @@ def ccx_dat(dat, n, out):
             continue
         p = line.split()
         if mode and len(p) >= 4 and p[0].isdigit():
-            f.append(float(p[3]))
+            v = float(p[3])
+            if fmin is None or fmin <= v <= fmax:
+                f.append(v)
     np.savetxt(out, np.array(f[:n]), fmt="%.15e")
 
 
@@ -55,7 +59,8 @@ if __name__ == "__main__":
     if cmd == "scipy":
         scipy_peer(sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5])
     elif cmd == "ccxdat":
-        ccx_dat(sys.argv[2], int(sys.argv[3]), sys.argv[4])
+        rng = [float(v) for v in sys.argv[5:7]] if len(sys.argv) >= 7 else [None, None]
+        ccx_dat(sys.argv[2], int(sys.argv[3]), sys.argv[4], *rng)
     elif cmd == "compare":
         compare(sys.argv[2], sys.argv[3])
     else:

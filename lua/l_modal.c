@@ -165,6 +165,18 @@ static void modal_opts(lua_State *L, bl_modal_opts *o)
     o->block = (int)bl_lua_optinteger_field(L, 2, fn, "block", 0);
     o->tol = bl_lua_optnumber_field(L, 2, fn, "tol", o->tol);
     o->sturm = bl_lua_optboolean_field(L, 2, fn, "sturm", 1);
+    /* band = true | false | nil: the shift inside the range (true), below the spectrum
+     * (false), or chosen (nil: inside when fmin >= fmax / sqrt 2) -- range solves only */
+    int bt = lua_getfield(L, 2, "band");
+    if (bt != LUA_TNIL) {
+        if (bt != LUA_TBOOLEAN)
+            luaL_error(L, "%s: field 'band' must be true (shift inside the range), false (shift "
+                       "below the spectrum) or omitted (automatic), got %s", fn, luaL_typename(L, -1));
+        if (o->count != 0)
+            luaL_error(L, "%s: field 'band' needs range = {fmin, fmax}, not count", fn);
+        o->band = lua_toboolean(L, -1) ? 1 : -1;
+    }
+    lua_pop(L, 1);
 }
 
 /* damping = zeta | {z1, z2, ...} | {alpha=, beta=} | "rayleigh" | "full" into o (no
@@ -245,10 +257,10 @@ static void stats_publish(lua_State *L, int idx, const bl_modal_stats *s)
     double tv[] = {s->t_factor, s->t_solve, s->t_mmul, s->t_orth, s->t_rr, s->t_resid,
                    s->t_sturm, s->t_sturm_beside, s->t_total};
     const char *cn[] = {"rhs", "products_columns", "restarts", "second_passes", "purified",
-                        "sturm_factorizations", "threads"};
+                        "sturm_factorizations", "threads", "band"};
     int cv[] = {s->nsolve_cols, s->nmmul_cols, s->nrestart, s->nreorth, s->purified,
-                s->nsturm, s->threads};
-    lua_createtable(L, 0, 19);
+                s->nsturm, s->threads, s->band};
+    lua_createtable(L, 0, 20);
     for (size_t i = 0; i < sizeof tv / sizeof tv[0]; i++) {
         lua_pushnumber(L, tv[i]);
         lua_setfield(L, -2, tn[i]);
@@ -263,12 +275,12 @@ static void stats_publish(lua_State *L, int idx, const bl_modal_stats *s)
 }
 
 /* Model:modal{count=, range={f1,f2}, shift=, damping=, enrich=, block=, tol=, sturm=,
- * check=, backend="cholmod"|"slepc", ncv=} */
+ * check=, backend="cholmod"|"slepc", ncv=, band=} */
 static int m_modal(lua_State *L)
 {
     static const char *const keys[] = {"count", "range", "shift", "damping", "enrich",
                                        "block", "tol", "sturm", "check", "backend", "ncv",
-                                       NULL};
+                                       "band", NULL};
     static const char *const backends[] = {"cholmod", "slepc", NULL};
     const char *fn = "Model:modal";
     bl_model *model = bl_lua_checkmodel(L, 1);

@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "assembly.h"
 #include "modal_internal.h"
 #include "progress.h"
 
@@ -57,6 +58,12 @@ typedef struct lz {
     double *lres;   /* mmax: true residual of each V column when it was tested for locking */
     double *lG;     /* mmax x mmax: V^T M V entries (row <= column) of the tested columns */
     int accept_op;  /* stagnation: lock on the operator test alone (purification follows) */
+    int band;       /* 1: band run (modal_band), the shift inside [band_lo, band_hi); Ritz
+                       pairs are ordered by |theta| (both sides) */
+    int band_n;     /*   the eigenvalues in the band; -1 until the count at band_lo, which
+                       runs beside, gives band_nb minus it */
+    int band_nb;
+    double band_lo, band_hi;
 } lz;
 
 static void lz_free(lz *z)
@@ -262,12 +269,13 @@ static int lz_true_check(lz *z, const double *td, int *nconv)
         const double *X = z->V + (size_t)c0 * n;
         if ((st = bl_modal_mmul(w, w->K, X, z->KX, k)) || (st = bl_modal_mmul(w, w->M, X, w->Z, k)))
             return st;
-        double t0 = bl_time_now();
+        double t0 = bl_time_now(), sg = z->band ? 0.0 : w->sigma;   /* scale: as in
+                                                  bl_modal_residuals_from (modal_post.c) */
         for (int j = 0; j < k; j++) {
             double lam = w->sigma + 1.0 / td[j0 + j], nr = 0, na = 0;
             const double *kx = z->KX + (size_t)j * n, *mx = w->Z + (size_t)j * n;
             for (int i = 0; i < n; i++) {
-                double r = kx[i] - lam * mx[i], a = kx[i] - w->sigma * mx[i];
+                double r = kx[i] - lam * mx[i], a = kx[i] - sg * mx[i];
                 nr += r * r;
                 na += a * a;
             }
@@ -292,43 +300,129 @@ static void lz_active_T(const lz *z, double *S)
 }
 
 /* The Sturm check beside the iteration (sturm_async.c): at a restart where the Ritz values
- * at ascending positions 1 .. count + 1 (locked pairs and active Ritz pairs with
- * ||Bc y|| <= 1e-6 theta_1, whose Ritz values are then accurate far below the gap) are all
- * present and the count-th and the next are apart, its LDL^T starts in a helper thread at
- * their midpoint, with the iteration's ordering.  The iteration goes on with one BLAS
- * thread; the count becomes a proof only if the shift still lies inside the final gap
- * (modal_finish). */
+ * at ascending positions count and count + 1 are accurate far below their gap, its LDL^T
+ * starts in a helper thread at their midpoint, with the iteration's ordering.  Accurate: a
+ * Ritz value theta with operator residual r = ||Bc y|| lies within r^2 / d of an eigenvalue
+ * of Op, d its distance to the rest of the spectrum (the Kato-Temple bound; Parlett, The
+ * Symmetric Eigenvalue Problem, 1998, §11.7), d estimated by the neighbouring Ritz values;
+ * both bounds must be <= 2 % of the gap between the two.  Every lower position must have
+ * r <= 1e-3 theta_1 (an eigenvalue of Op within that of it: no position is a spurious
+ * value).  Locked pairs count with r = 0.  The iteration goes on with one BLAS thread until
+ * the count ends; the count becomes a proof only if the shift lies inside the final gap
+ * (modal_finish) -- the placement is a guess, a wrong one costs the serial check.
+ * (It replaced r <= 1e-6 theta_1 at every position, a threshold with no scale.  Measured:
+ * both start at restart 2 on the main job and at 183 708 DOF / 300 modes; at restart 1 the
+ * bounds were 1.0 and 14 gaps there, so no earlier start is possible.) */
+static int lz_sturm_place(const lz *z, const double *td, const double *BY, int na, int c,
+                          double *s)
+{
+    bl_modal_work *w = z->w;
+    int tot = z->nlock + na, k = 0;
+    if (c <= 0 || tot < c + 1) return 0;
+    bl_modal_lam_idx *e = bl_malloc(w->ctx, sizeof *e * (size_t)tot);   /* idx: -1 locked */
+    if (!e) return -1;
+    for (int j = 0; j < z->nlock; j++) e[k++] = (bl_modal_lam_idx){w->sigma + 1.0 / z->th[j], -1};
+    for (int i = 0; i < na; i++)
+        if (td[i] > 0) e[k++] = (bl_modal_lam_idx){w->sigma + 1.0 / td[i], i};   /* else no
+                                                       eigenvalue above sigma (yet) */
+    qsort(e, (size_t)k, sizeof *e, bl_modal_cmp_lam);
+    int ok = k > c;
+    double r[2] = {0, 0}, th[2];
+    for (int j = 0; ok && j <= c; j++) {
+        double rj = e[j].idx < 0 ? 0 : cblas_dnrm2(z->b, BY + (size_t)e[j].idx * z->b, 1);
+        ok = rj <= 1e-3 * z->th1;
+        if (j >= c - 1) r[j - (c - 1)] = rj;
+    }
+    if (ok) {   /* theta of positions count - 1, count (0-based) and their outer neighbours */
+        double lo = c >= 2 ? 1.0 / (e[c - 2].lam - w->sigma) : INFINITY;
+        double hi = c + 1 < k ? 1.0 / (e[c + 1].lam - w->sigma) : 0.0;
+        th[0] = 1.0 / (e[c - 1].lam - w->sigma);
+        th[1] = 1.0 / (e[c].lam - w->sigma);
+        double g = th[0] - th[1], d0 = fmin(lo - th[0], g), d1 = fmin(g, th[1] - hi);
+        ok = e[c].lam - e[c - 1].lam > 1e-6 * fabs(e[c].lam) && g > 0 && d0 > 0 && d1 > 0 &&
+             r[0] * r[0] / d0 <= 0.02 * g && r[1] * r[1] / d1 <= 0.02 * g;
+        if (ok) *s = 0.5 * (e[c - 1].lam + e[c].lam);
+        if (getenv("BL_MODAL_TRACE"))
+            fprintf(stderr, "Sturm placement: Kato-Temple bounds %.3g, %.3g of the gap\n",
+                    r[0] * r[0] / d0 / g, r[1] * r[1] / d1 / g);
+    }
+    bl_free(w->ctx, e);
+    return ok;
+}
+
 static int lz_sturm_launch(lz *z, const double *td, const double *BY, int na)
 {
     bl_modal_work *w = z->w;
-    int c = w->sturm_want, tot = z->nlock + na, st = BL_OK;
-    if (c <= 0 || tot < c + 1) return BL_OK;
-    bl_modal_lam_idx *e = bl_malloc(w->ctx, sizeof *e * (size_t)tot);   /* idx: 1 = accurate */
-    if (!e) return BL_ENOMEM;
-    int k = 0;
-    for (int j = 0; j < z->nlock; j++) e[k++] = (bl_modal_lam_idx){w->sigma + 1.0 / z->th[j], 1};
-    for (int i = 0; i < na; i++)
-        if (td[i] > 0)   /* theta <= 0: not an eigenvalue above sigma (yet) */
-            e[k++] = (bl_modal_lam_idx){w->sigma + 1.0 / td[i],
-                                        cblas_dnrm2(z->b, BY + (size_t)i * z->b, 1) <= 1e-6 * z->th1};
-    qsort(e, (size_t)k, sizeof *e, bl_modal_cmp_lam);
-    int ok = k > c;
-    for (int j = 0; ok && j <= c; j++) ok = e[j].idx;
-    if (ok && e[c].lam - e[c - 1].lam > 1e-6 * fabs(e[c].lam)) {
-        double s = 0.5 * (e[c - 1].lam + e[c].lam);
-        const int *perm = w->L && w->L->Perm && (int)w->L->n == w->n ? w->L->Perm : NULL;
-        st = bl_sturm_async_start(w->ctx, w->K, w->M, s, perm, &w->sturm_async);
-        if (!st && w->sturm_async) {
-            openblas_set_num_threads(1);   /* the other core(s) factor */
-            if (getenv("BL_MODAL_TRACE"))
-                fprintf(stderr, "Sturm LDL^T started beside the iteration at s = %.10g "
-                        "(restart %d, %d solves)\n", s, w->stats->nrestart,
-                        w->stats->nsolve_cols);
-        }
-        w->sturm_want = 0;   /* one attempt: started, or (no thread here) after the iteration */
+    double s = 0;
+    int ok = lz_sturm_place(z, td, BY, na, w->sturm_want, &s), st = BL_OK;
+    if (ok < 0) return BL_ENOMEM;
+    if (!ok) return BL_OK;
+    const int *perm = w->L && w->L->Perm && (int)w->L->n == w->n ? w->L->Perm : NULL;
+    st = bl_sturm_async_start(w->ctx, w->K, w->M, s, perm, &w->sturm_async);
+    if (!st && w->sturm_async) {
+        openblas_set_num_threads(1);   /* the other core(s) factor */
+        if (getenv("BL_MODAL_TRACE"))
+            fprintf(stderr, "Sturm LDL^T started beside the iteration at s = %.10g "
+                    "(restart %d, %d solves)\n", s, w->stats->nrestart, w->stats->nsolve_cols);
     }
-    bl_free(w->ctx, e);
+    w->sturm_want = 0;   /* one attempt: started, or (no thread here) after the iteration */
     return st;
+}
+
+/* Band run: (td, Y) from descending theta to descending |theta| (the eigenvalues nearest
+ * the shift on both sides first); stable, so with theta > 0 nothing moves. */
+static int lz_order_abs(bl_ctx *c, double *td, double *Y, int na)
+{
+    int neg = 0;
+    while (neg < na && td[na - 1 - neg] < 0) neg++;   /* descending: negatives at the end */
+    if (neg == 0) return BL_OK;
+    int pos = na - neg, i = 0, j = na - 1, k = 0;   /* merge td[0..pos) and td[na-1..pos] */
+    double *t2 = bl_malloc(c, sizeof(double) * (size_t)na);
+    double *Y2 = t2 ? bl_malloc(c, sizeof(double) * (size_t)na * na) : NULL;
+    if (!Y2) {
+        bl_free(c, t2);
+        return BL_ENOMEM;
+    }
+    while (k < na) {
+        int takep = i < pos && (j < pos || td[i] >= -td[j]);
+        int src = takep ? i++ : j--;
+        t2[k] = td[src];
+        memcpy(Y2 + (size_t)k * na, Y + (size_t)src * na, sizeof(double) * (size_t)na);
+        k++;
+    }
+    memcpy(td, t2, sizeof(double) * (size_t)na);
+    memcpy(Y, Y2, sizeof(double) * (size_t)na * na);
+    bl_free(c, t2);
+    bl_free(c, Y2);
+    return BL_OK;
+}
+
+/* Band run: locked pairs plus the nconv leading new ones with lambda in [band_lo, band_hi). */
+static int lz_band_held(const lz *z, const double *td, int nconv)
+{
+    int held = 0;
+    for (int j = 0; j < z->nlock + nconv; j++) {
+        double lam = z->w->sigma + 1.0 / (j < z->nlock ? z->th[j] : td[j - z->nlock]);
+        held += lam >= z->band_lo && lam < z->band_hi;
+    }
+    return held;
+}
+
+/* Band run whose count at band_lo runs beside (modal_band): wait for it, then band_n =
+ * nu(band_hi) - nu(band_lo) (band_nb holds the first). */
+static int lz_band_count(lz *z)
+{
+    bl_modal_work *w = z->w;
+    double tw = bl_time_now();
+    bl_modal_work_sturm_join(w);
+    w->stats->t_sturm += bl_time_now() - tw;
+    if (!w->sturm_have || w->sturm_status != BL_OK)
+        return bl_ctx_error(w->ctx, w->sturm_have ? w->sturm_status : BL_ESTATE, "modal: the "
+                            "inertia count at the band's lower end failed");
+    z->band_n = z->band_nb - w->sturm_cnt;
+    return z->band_n >= 0 ? BL_OK : bl_ctx_error(w->ctx, BL_ESTATE, "modal: inertia counts "
+                                                 "disagree (%d below the band's top, %d below "
+                                                 "its bottom)", z->band_nb, w->sturm_cnt);
 }
 
 /* Thick restart with locking.  Returns status; *done set when nev pairs are locked. */
@@ -346,11 +440,15 @@ static int lz_restart(lz *z, int nev, int keep_total, double tol, int *done)
         return bl_ctx_error(w->ctx, BL_EDIVERGE, "modal: dsyevr failed on the %dx%d projected "
                             "problem", na, na);
     }
+    if (z->band && lz_order_abs(w->ctx, td, Y, na) != BL_OK) {
+        bl_free(w->ctx, S);
+        return BL_ENOMEM;
+    }
     cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, b, na, na, 1.0,
                 z->Bc + (size_t)z->nlock * b, b, Y, na, 0.0, BY, b);
     /* converged: ||Op x - theta x||_M = ||Bc y|| <= tol * theta_1 (theta_1 = ||Op||_M, the
      * largest theta): a relative-to-theta_i test would stall at roundoff for small theta_i */
-    double th1 = fmax(z->nlock > 0 ? z->th[0] : 0.0, na > 0 ? fabs(td[0]) : 0.0);
+    double th1 = fmax(z->nlock > 0 ? fabs(z->th[0]) : 0.0, na > 0 ? fabs(td[0]) : 0.0);
     if (th1 > z->th1) z->th1 = th1;
     while (nconv < na && cblas_dnrm2(b, BY + (size_t)nconv * b, 1) <= tol * z->th1) nconv++;
     int st = lz_sturm_launch(z, td, BY, na);
@@ -368,7 +466,11 @@ static int lz_restart(lz *z, int nev, int keep_total, double tol, int *done)
         bl_free(w->ctx, S);
         return st;
     }
-    *done = z->nlock + nconv >= nev;
+    if (z->band && z->band_n < 0 && (st = lz_band_count(z)) != 0) {
+        bl_free(w->ctx, S);
+        return st;
+    }
+    *done = z->band ? lz_band_held(z, td, nconv) >= z->band_n : z->nlock + nconv >= nev;
     if (!*done && z->nlock + kk + b > m) {
         bl_free(w->ctx, S);
         return bl_ctx_error(w->ctx, BL_EINVAL, "modal: basis of %d columns too small for %d "
@@ -406,7 +508,7 @@ static int lz_peek(lz *z, int nev, double tol, int *ready, int *nok)
     int na = z->ncur - z->nlock, need = nev - z->nlock, b = z->b, nf = 0;
     *ready = need <= 0;
     *nok = 0;
-    if (need <= 0 || need > na) return BL_OK;
+    if (need <= 0 || need > na || z->band) return BL_OK;   /* band: counts decide */
     double t0 = bl_time_now();
     size_t sz = (size_t)na * na + (size_t)na * need + (size_t)b * need + na;
     double *S = bl_malloc(w->ctx, sizeof(double) * sz);
@@ -494,6 +596,10 @@ static int lz_run(lz *z, const bl_modal_opts *o, int nev, int start)
                 return st;
             }
             tb = bl_time_now() - tb;
+            /* a count beside the iteration that has ended gives its core back (the
+             * iteration ran on one BLAS thread beside it) */
+            if (z->w->sturm_async && bl_sturm_async_done(z->w->sturm_async))
+                bl_modal_work_sturm_join(z->w);
             double f = (double)(z->ncur - c0) / (z->mmax - c0);
             if (++nb % gap == 0 && (f >= 0.5 || nev - z->nlock <= f * z->last_nconv)) {
                 double tp = bl_time_now();
@@ -624,12 +730,19 @@ static int modal_purify_if_needed(bl_modal_work *w, const bl_modal_opts *o, int 
 
 /* Iterative path: fills *lam (ascending, nfound) and *X (n x nfound). */
 static int modal_lanczos(bl_modal_work *w, const bl_modal_opts *o, int count, int nev,
-                         int *nfound, double **lam, double **X, modal_q *q)
+                         lz *band, int *nfound, double **lam, double **X, modal_q *q)
 {
     lz z;
     memset(&z, 0, sizeof z);
     z.w = w;
     z.n = w->n;
+    if (band) {   /* band run: nev sizes the basis, the counts end it */
+        z.band = 1;
+        z.band_n = band->band_n;
+        z.band_nb = band->band_nb;
+        z.band_lo = band->band_lo;
+        z.band_hi = band->band_hi;
+    }
     z.rtol = o->purify ? 1e-6 : o->resid_tol > 0 ? o->resid_tol : 1e-9;
     lz_sizes(o, nev + 8, w->n, &z.b, &z.mmax);
     if (z.mmax < nev + z.b)
@@ -638,12 +751,13 @@ static int modal_lanczos(bl_modal_work *w, const bl_modal_opts *o, int count, in
     w->stats->block = z.b;
     int st = lz_alloc(&z), open = 0;
     if (!st && (st = bl_modal_work_block(w, z.b)) == 0) st = lz_run(&z, o, nev, 1);
-    for (int ext = 0; !st && (open = lz_cluster_open(&z, count)) > 0 && ext < 8; ext++) {
+    for (int ext = 0; !st && !band && (open = lz_cluster_open(&z, count)) > 0 && ext < 8; ext++) {
         nev = z.nlock + 4;   /* the count-th eigenvalue's cluster is not closed yet */
         if (nev + z.b > z.mmax) break;
         st = lz_run(&z, o, nev, 0);
     }
     if (!st && open < 0) st = BL_ENOMEM;
+    if (band) band->band_n = z.band_n;
     int *order = st ? NULL : bl_malloc(w->ctx, sizeof(int) * (size_t)(z.nlock > 0 ? z.nlock : 1));
     if (!st && !order) st = BL_ENOMEM;
     /* a Sturm count still running beside ends before the sorted copies of the pairs are
@@ -687,6 +801,13 @@ static int modal_check_input(bl_ctx *ctx, cholmod_sparse *K, cholmod_sparse *M,
     if (o->count == 0 && (o->fmin < 0 || o->fmin >= o->fmax || !isfinite(o->fmax)))
         return bl_ctx_error(ctx, BL_EINVAL, "modal: bad frequency range [%g, %g] Hz", o->fmin,
                             o->fmax);
+    if (o->band > 0 && (o->count != 0 || !(o->fmin > 0) || o->nenrich > 0 || o->shift_set))
+        return bl_ctx_error(ctx, BL_EINVAL, "modal: band = 1 needs a range solve with fmin > 0 "
+                            "and neither static corrections (enrich) nor a shift (it places "
+                            "its own shift inside the range)");
+    if (o->band > 0 && !bl_sturm_have_mumps())
+        return bl_ctx_error(ctx, BL_EUNSUP, "modal: band = 1 needs MUMPS (the LDL^T of the "
+                            "indefinite K - sigma M); ballast was built without it");
     if (o->shift_set && !isfinite(o->shift))
         return bl_ctx_error(ctx, BL_EINVAL, "modal: shift must be finite");
     if (o->block < 0 || o->block > 64 || o->ncv < 0 || o->tol < 0)
@@ -704,7 +825,8 @@ static int modal_compute(bl_modal_work *w, const bl_modal_opts *o, int count, in
 {
     int st, dense = w->n <= BL_MODAL_DENSE_MAX;
     if (dense) st = bl_modal_dense(w, count, nfound, lam, X);
-    else st = modal_lanczos(w, o, count, count < w->n ? count + 1 : count, nfound, lam, X, q);
+    else st = modal_lanczos(w, o, count, count < w->n ? count + 1 : count, NULL, nfound, lam, X,
+                            q);
     if (st) return st;
     if (*nfound < count)
         return bl_ctx_error(w->ctx, BL_EINVAL, "modal: only %d finite eigenvalues exist (M is "
@@ -818,6 +940,128 @@ static int modal_range_count(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse
     return st;
 }
 
+/* Band solve (count = 0 with fmin > 0): the eigenvalues in [lambda_a, lambda_b) with the
+ * shift inside the band instead of below the spectrum -- spectrum slicing with one slice
+ * (Ericsson & Ruhe 1980 §4; Grimes, Lewis & Simon, SIAM J. Matrix Anal. Appl. 15, 1994, the
+ * shifted block Lanczos of ANSYS and NASTRAN).  With sigma at the band's middle, Op =
+ * (K - sigma M)^{-1} M has theta = 1/(lambda - sigma) and the band is exactly the
+ * eigenvalues with |theta| >= 2 / (lambda_b - lambda_a): the run orders Ritz pairs by |theta|
+ * and converges the band first, where from sigma = 0 every eigenvalue below the band would
+ * be computed and thrown away.  K - sigma M is indefinite: its LDL^T is MUMPS's
+ * (mumps_ldl.c), factors kept for the block solves.  Completeness without an extra check:
+ * nu(lambda_b) (the range count, made already) - nu(lambda_a) (one inertia factorization)
+ * eigenvalues lie in the band; the run stops when that many converged, M-orthonormal pairs
+ * lie in it -- a proof, the same one the range solve uses -- and the inertia of the shift's
+ * own factorization splits it: nu(sigma) - nu(lambda_a) of them below sigma.
+ * When: opts.band = 1, or auto (0) when lambda_a >= lambda_b / 2 (fmin >= fmax / sqrt 2:
+ * then at least a third of the eigenvalues below fmax of a 3D solid, nu ~ f^3, lie below the
+ * band), MUMPS is there, no static corrections (they need sigma = 0) and no user shift. */
+static int modal_band_wanted(const bl_modal_work *w, const bl_modal_opts *o)
+{
+    if (o->count != 0 || !(o->fmin > 0) || o->band < 0 || o->nenrich > 0 || o->shift_set ||
+        w->n <= BL_MODAL_DENSE_MAX || !bl_sturm_have_mumps())
+        return 0;
+    return o->band > 0 || o->fmin >= o->fmax / sqrt(2.0);
+}
+
+static int modal_band_empty(bl_modal_work *w, const bl_modal_opts *o, double la, double lb,
+                            int nb, bl_modes **out)
+{
+    int st = bl_modes_new(w->ctx, w->n, 0, 0, out);
+    if (!st) {
+        (*out)->shift = 0.5 * (la + lb);
+        (*out)->sturm_count = nb;
+        (*out)->sturm_shift = lb;
+        (*out)->fingerprint = o->fingerprint;
+    }
+    return st;
+}
+
+static int modal_band(bl_modal_work *w, cholmod_sparse *K, const bl_modal_opts *o, modal_q *q,
+                      bl_modes **out)
+{
+    double la = pow(2 * M_PI * o->fmin, 2), lb = w->range_s;
+    int nb = w->range_n, nsig = 0, nfound = 0, st;
+    w->sigma = 0.5 * (la + lb);
+    w->stats->band = 1;
+    double tf = bl_time_now();
+    cholmod_sparse *A = bl_modal_shifted(w->cc, K, w->M, w->sigma);
+    if (!A)
+        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: forming K - sigma M failed: %s",
+                            bl_cholmod_why(w->cc));
+    bl_progress pr;
+    bl_progress_begin(&pr, w->ctx, o->progress_out, "modal: factorize K - sigma M (LDL^T, shift "
+                      "in the band)", 0, "");
+    st = bl_ldl_factor(w->ctx, A, w->sigma, NULL, 1, &w->F, &nsig);
+    bl_progress_end(&pr);
+    cholmod_free_sparse(&A, w->cc);
+    w->stats->t_factor += bl_time_now() - tf;
+    if (st) return st;
+    if (nsig > nb)
+        return bl_ctx_error(w->ctx, BL_ESTATE, "modal: inertia counts disagree: %d eigenvalues "
+                            "below the shift %.6g Hz but %d below %.6g Hz", nsig,
+                            sqrt(w->sigma) / (2 * M_PI), nb, o->fmax);
+    if ((st = bl_ctx_check_interrupt(w->ctx, "the factorization of K - sigma M")) != 0) return st;
+    /* nu(lambda_a): beside the run on a second core (the run waits for it at the first
+     * restart, sturm_async.c), else now */
+    lz band = {0};
+    band.band_n = -1;
+    band.band_nb = nb;
+    band.band_lo = la;
+    band.band_hi = lb;
+    if (o->sturm_beside > 0 || (o->sturm_beside == 0 && w->stats->threads >= 2)) {
+        if ((st = bl_sturm_async_start(w->ctx, K, w->M, la, NULL, &w->sturm_async)) != 0)
+            return st;
+        if (w->sturm_async) openblas_set_num_threads(1);
+    }
+    if (!w->sturm_async) {
+        double t0 = bl_time_now();
+        int na = 0;
+        st = bl_sturm_count(w->ctx, w->cc, K, w->M, la, &na, NULL);
+        w->stats->t_sturm += bl_time_now() - t0;
+        w->stats->nsturm++;
+        if (st) return st;
+        band.band_n = nb - na;
+        if (band.band_n < 0 || nsig < na)
+            return bl_ctx_error(w->ctx, BL_ESTATE, "modal: inertia counts disagree: %d below "
+                                "%.6g Hz, %d below the shift, %d below %.6g Hz", na, o->fmin,
+                                nsig, nb, o->fmax);
+        if (band.band_n == 0) return modal_band_empty(w, o, la, lb, nb, out);
+    }
+    /* the basis is sized for twice the count above the shift (known: nb - nsig) -- the
+     * density of a solid's spectrum grows with lambda, so the lower half holds fewer */
+    int N = band.band_n >= 0 ? band.band_n : 2 * (nb - nsig) + 4;
+    int nev = N + (N / 4 > 4 ? N / 4 : 4);   /* pairs just outside converge too */
+    if (nev > w->n - 1) nev = w->n - 1;
+    double *lam = NULL, *X = NULL;
+    st = modal_lanczos(w, o, N, nev, &band, &nfound, &lam, &X, q);
+    N = band.band_n;
+    int first = 0, end = 0, below = 0, na = nb - N;
+    if (!st) {
+        while (first < nfound && lam[first] < la) first++;
+        end = first;
+        while (end < nfound && lam[end] < lb) below += lam[end++] < w->sigma;
+        if (end - first != N || below != nsig - na)
+            st = bl_ctx_error(w->ctx, BL_ESTATE, "Sturm check: %d eigenvalues lie in [%.6g, "
+                              "%.6g) Hz (%d below the shift, by inertia) but the band run holds "
+                              "%d (%d below it)", N, o->fmin, o->fmax, nsig - na, end - first,
+                              below);
+    }
+    /* the figures are measured afresh on the returned pairs (modal_solve_body): the locking
+     * test measured X^T M X over one triangle in basis order, and here (|theta| order) that
+     * is not the result's upper triangle -- equal up to rounding, but not the same figure */
+    modal_q_free(w->ctx, q);
+    if (!st && N == 0) st = modal_band_empty(w, o, la, lb, nb, out);
+    else if (!st) st = modal_pack(w, o, lam, X, first, end, q, out);
+    if (!st) {
+        (*out)->sturm_count = nb;   /* nb eigenvalues below lambda_b: na + the band's N */
+        (*out)->sturm_shift = lb;
+    }
+    bl_free(w->ctx, lam);
+    bl_free(w->ctx, X);
+    return st;
+}
+
 static void modal_stats_publish(bl_ctx *ctx, const bl_modal_stats *s)
 {
     bl_ctx_stat_set(ctx, "modal.t_factor", s->t_factor);
@@ -841,15 +1085,18 @@ static void modal_stats_publish(bl_ctx *ctx, const bl_modal_stats *s)
 static void modal_stats_line(bl_ctx *ctx, FILE *out, const bl_modes *m, const bl_modal_stats *s)
 {
     if (ctx->quiet) return;
-    char beside[64] = "";
+    char beside[64] = "", band[80] = "";
     if (s->t_sturm_beside > 0)
         snprintf(beside, sizeof beside, ", %.2f s of it beside the iteration", s->t_sturm_beside);
+    if (s->band)
+        snprintf(band, sizeof band, "; shift inside the band at %.6g Hz (MUMPS LDL^T)",
+                 m->shift > 0 ? sqrt(m->shift) / (2 * M_PI) : 0.0);
     fprintf(out ? out : stderr, "modal: %d modes in %.2f s (%d threads): factor %.2f s, %d "
             "right-hand sides %.2f s (%.2f per mode), products %.2f s, orthogonalization "
-            "%.2f s, Rayleigh-Ritz %.2f s, residuals %.2f s, Sturm %.2f s (%d LDL^T%s)\n",
+            "%.2f s, Rayleigh-Ritz %.2f s, residuals %.2f s, Sturm %.2f s (%d LDL^T%s)%s\n",
             m->nmodes, s->t_total, s->threads, s->t_factor, s->nsolve_cols, s->t_solve,
             m->nmodes > 0 ? (double)s->nsolve_cols / m->nmodes : 0.0, s->t_mmul, s->t_orth,
-            s->t_rr, s->t_resid, s->t_sturm, s->nsturm, beside);
+            s->t_rr, s->t_resid, s->t_sturm, s->nsturm, beside, band);
 }
 
 static int modal_truncation_hook(bl_modal_work *w, const bl_modal_opts *o, bl_modes *m)
@@ -878,6 +1125,18 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
             }
             return st;
         }
+    }
+    if (modal_band_wanted(w, o)) {
+        st = modal_band(w, K, o, &q, out);
+        have_q = q.res != NULL;
+        modal_q_free(w->ctx, &q);
+        if (!st && !have_q) {
+            double t0 = bl_time_now();
+            st = bl_modal_residuals_from(w->ctx, w->cc, K, M, *out, 0);
+            w->stats->t_resid += bl_time_now() - t0;
+        }
+        if (st) bl_modes_free(out);
+        return st;
     }
     if (w->n <= BL_MODAL_DENSE_MAX) w->est_cols = 3 * w->n;
     else {   /* the Lanczos basis and its blocks, the sorted pairs and the modes' copy */
@@ -925,7 +1184,8 @@ int bl_modal_solve(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, cholmod_s
     double t0 = bl_time_now();
     bl_modal_work_init(&w, ctx, cc, (int)K->nrow, o->shift_set ? o->shift : 0.0, stats);
     w.K = K;
-    w.M = M;
+    st = bl_modal_work_set_mass(&w, M);
+    if (st) return st;
     /* CHOLMOD's Common workspace (Flag/Head/Iwork) can be left inconsistent by a failed or
      * "recovered" allocation inside an earlier call on the same cholmod_common; a solve
      * then never converged (failure injection, tests/c/test_fault_inject.c).  Start each

@@ -48,6 +48,9 @@ typedef struct bl_modal_opts {
     int sturm_beside;     /* count solves: its LDL^T in a helper thread beside the last
                              Lanczos cycles (shift placed from the Ritz values) -- 0 (default)
                              when OpenBLAS has >= 2 threads, 1 always, -1 never */
+    int band;             /* count = 0 with fmin > 0: the shift inside [fmin, fmax] (MUMPS
+                             LDL^T, modal.c modal_band) -- 0 (default) when fmin >= fmax /
+                             sqrt 2, 1 always, -1 never (shift below the spectrum) */
     const int *enrich;    /* DOF indices of unit static-correction loads (NULL = none) */
     int nenrich;
     uint64_t fingerprint; /* stored in the result (the caller's model hash) */
@@ -74,6 +77,7 @@ typedef struct bl_modal_stats {
     int block;            /* Lanczos block size (0: dense path) */
     int nrestart;         /* thick restarts */
     int purified;         /* 1 if the purification step ran */
+    int band;             /* 1: a band solve, the shift inside [fmin, fmax] */
     int nreorth;          /* blocks that needed a second Gram-Schmidt pass */
     double nnz_L;         /* nonzeros of the Cholesky factor */
     double sturm_min_pivot; /* min |d_j| / max |d_j| of the Sturm LDL^T */

@@ -16,8 +16,10 @@
 typedef struct bl_modal_work {
     bl_ctx *ctx;
     cholmod_common *cc;      /* borrowed */
-    cholmod_sparse *K, *M;   /* borrowed */
+    cholmod_sparse *K, *M;   /* borrowed (M: or Mp) */
+    cholmod_sparse *Mp;      /* owned: M without its explicit zeros, or NULL (set_mass) */
     cholmod_factor *L;       /* owned: supernodal LL^T of K - sigma M */
+    struct bl_ldl *F;        /* owned: or (band solve) MUMPS LDL^T of K - sigma M */
     int n;
     double sigma;
     double *Z;               /* n x zcols scratch (M X, Gram products) */
@@ -40,6 +42,11 @@ typedef struct bl_modal_work {
 void bl_modal_work_init(bl_modal_work *w, bl_ctx *ctx, cholmod_common *cc, int n, double sigma,
                         bl_modal_stats *stats);
 void bl_modal_work_free(bl_modal_work *w);
+/* w->M = M for the products M X, or an owned copy of M without its stored zeros when they
+ * are at least a quarter of its entries (the assembly gives M the pattern of K: a solid's
+ * consistent mass couples only like DOF of two nodes, so 2/3 of a hex8 mesh's M entries are
+ * zeros).  Products are then bit-for-bit the same and cost a third.  BL_ENOMEM. */
+int bl_modal_work_set_mass(bl_modal_work *w, cholmod_sparse *M);
 /* Ensure the scratch Z holds k columns. */
 int bl_modal_work_block(bl_modal_work *w, int k);
 /* Factor K - sigma M (supernodal LL^T, progress stage).  BL_ESINGULAR with the pivot and
@@ -106,6 +113,18 @@ typedef struct bl_sturm_async bl_sturm_async;
 int bl_sturm_async_start(bl_ctx *ctx, cholmod_sparse *K, cholmod_sparse *M, double s,
                          const int *perm, bl_sturm_async **out);
 int bl_sturm_async_join(bl_ctx *ctx, bl_sturm_async **a, double *s, int *count, double *t_run);
+/* The MUMPS LDL^T (symmetric indefinite, pivoted) of a symmetric CHOLMOD matrix A = K - s M
+ * (mumps_ldl.c): *neg = its negative pivots (the eigenvalues below s); keep = 1 keeps the
+ * factors in *out for bl_ldl_solve (in place, k dense columns of n), keep = 0 frees them
+ * (*out NULL).  perm (may be NULL) is a fill-reducing order to use.  BL_EUNSUP without
+ * MUMPS, BL_ENOMEM, BL_ESINGULAR (s an eigenvalue) with MUMPS's INFOG figures. */
+typedef struct bl_ldl bl_ldl;
+int bl_ldl_factor(bl_ctx *ctx, const cholmod_sparse *A, double s, const int *perm, int keep,
+                  bl_ldl **out, int *neg);
+int bl_ldl_solve(bl_ldl *f, double *Y, int k);
+void bl_ldl_free(bl_ldl **f);
+/* 1 once the thread has finished (join then does not wait); 0 while it runs or for NULL. */
+int bl_sturm_async_done(const bl_sturm_async *a);
 /* 1 if a shift s placed early proves completeness of pairs ending at `last` with the next
  * computed eigenvalue `next`: s lies in the middle 80 % of (last, next). */
 int bl_modal_sturm_shift_ok(double last, double next, double s);

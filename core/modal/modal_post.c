@@ -47,13 +47,20 @@ int bl_modal_residuals_from(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
     double err = first > 0 && isfinite(m->orth_err) ? m->orth_err : 0;
     if (first < 0 || first > nc) first = 0;
     if (!KX || !MX || !G) st = BL_ENOMEM;
+    /* the residual's scale ||(K - sigma M) phi|| with the solve's sigma when it lies below
+     * every eigenvalue (then = (lambda - sigma) ||M phi|| > 0, also for rigid-body modes at a
+     * negative sigma); a sigma inside the set (a band solve) would make the scale vanish
+     * for lambda near sigma: ||K phi|| then (no rigid mode lies in a band above fmin > 0) */
+    double sg = m->shift;
+    for (int j = 0; j < nc; j++)
+        if (m->lambda[j] <= sg) sg = 0;
     for (int j0 = first; !st && j0 < nc; j0 += POST_BLK) {
         int k = nc - j0 < POST_BLK ? nc - j0 : POST_BLK;
         const double *P = m->phi + (size_t)j0 * n;
         if ((st = bl_modal_mmul(&w, K, P, KX, k)) || (st = bl_modal_mmul(&w, M, P, MX, k)))
             break;
         for (int j = 0; j < k; j++) {
-            double lam = m->lambda[j0 + j], nk = 0, nr = 0, sg = m->shift;
+            double lam = m->lambda[j0 + j], nk = 0, nr = 0;
             const double *kx = KX + (size_t)j * n, *mx = MX + (size_t)j * n;
             for (int i = 0; i < n; i++) {
                 double r = kx[i] - lam * mx[i], a = kx[i] - sg * mx[i];
@@ -211,8 +218,8 @@ int bl_modal_enrich_work(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
                          const int *dofs, int nd, bl_modes **mp)
 {
     bl_modes *m = *mp;
-    int n = w->n, nm = m->nmodes, ne = 0, st;
-    w->M = M;
+    int n = w->n, nm = m->nmodes, ne = 0, st = bl_modal_work_set_mass(w, M);
+    if (st) return st;
     double *Y = bl_calloc(w->ctx, (size_t)n * nd, sizeof(double));
     double *Q = bl_malloc(w->ctx, sizeof(double) * (size_t)n * nd);
     double *H = bl_malloc(w->ctx, sizeof(double) * (size_t)(nm > 0 ? nm : 1) * nd);
@@ -267,7 +274,6 @@ int bl_modal_enrich(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, cholmod_
     memset(&s, 0, sizeof s);
     bl_modal_work_init(&w, ctx, cc, (*m)->ndof, sigma, &s);
     w.K = K;
-    w.M = M;
     int st = bl_modal_work_factor(&w, K, M, NULL);
     if (!st) st = bl_modal_enrich_work(&w, K, M, dofs, n, m);
     bl_modal_work_free(&w);

@@ -80,8 +80,8 @@ int bl_modal_truncation(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K,
     memset(&s, 0, sizeof s);
     bl_modal_work_init(&w, ctx, cc, m->ndof, 0, &s);
     w.K = K;
-    w.M = M;
-    int st = bl_modal_work_factor(&w, K, M, NULL);
+    int st = bl_modal_work_set_mass(&w, M);
+    if (!st) st = bl_modal_work_factor(&w, K, M, NULL);
     if (!st) st = bl_modal_truncation_work(&w, m, F, nf, out);
     bl_modal_work_free(&w);
     return st;

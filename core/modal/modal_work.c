@@ -45,12 +45,51 @@ void bl_modal_work_free(bl_modal_work *w)
 {
     bl_modal_work_sturm_join(w);   /* error paths: a count still running */
     if (w->L) cholmod_free_factor(&w->L, w->cc);
+    bl_ldl_free(&w->F);
+    if (w->Mp) cholmod_free_sparse(&w->Mp, w->cc);
     if (w->X) cholmod_free_dense(&w->X, w->cc);
     if (w->Y) cholmod_free_dense(&w->Y, w->cc);
     if (w->E) cholmod_free_dense(&w->E, w->cc);
     bl_free(w->ctx, w->Z);
     w->Z = NULL;
     w->zcols = 0;
+}
+
+int bl_modal_work_set_mass(bl_modal_work *w, cholmod_sparse *M)
+{
+    if (w->Mp && w->M == w->Mp) return BL_OK;   /* already pruned (enrichment after a solve) */
+    w->M = M;
+    if (!M || M->xtype != CHOLMOD_REAL || M->dtype != CHOLMOD_DOUBLE || M->itype != CHOLMOD_INT)
+        return BL_OK;
+    const int *Ap = M->p, *Ai = M->i, *Anz = M->nz;
+    const double *Ax = M->x;
+    size_t nc = M->ncol, kept = 0, all = 0;
+    for (size_t j = 0; j < nc; j++) {
+        int p0 = Ap[j], p1 = M->packed ? Ap[j + 1] : Ap[j] + Anz[j];
+        all += (size_t)(p1 - p0);
+        for (int p = p0; p < p1; p++) kept += Ax[p] != 0.0;
+    }
+    if (4 * (all - kept) < all) return BL_OK;   /* few zeros: the copy would not pay */
+    cholmod_sparse *P = cholmod_allocate_sparse(M->nrow, nc, kept > 0 ? kept : 1, M->sorted, 1,
+                                                M->stype, CHOLMOD_REAL, w->cc);
+    if (!P)
+        return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: copying M without its zeros (%zu "
+                            "entries) failed: %s", kept, bl_cholmod_why(w->cc));
+    int *Pp = P->p, *Pi = P->i, q = 0;
+    double *Px = P->x;
+    for (size_t j = 0; j < nc; j++) {
+        int p0 = Ap[j], p1 = M->packed ? Ap[j + 1] : Ap[j] + Anz[j];
+        Pp[j] = q;
+        for (int p = p0; p < p1; p++)
+            if (Ax[p] != 0.0) {
+                Pi[q] = Ai[p];
+                Px[q++] = Ax[p];
+            }
+    }
+    Pp[nc] = q;
+    w->Mp = P;
+    w->M = P;
+    return BL_OK;
 }
 
 int bl_modal_work_block(bl_modal_work *w, int k)
@@ -201,6 +240,13 @@ int bl_modal_solve_rhs(bl_modal_work *w, const double *B, double *Y, int k)
 {
     cholmod_dense bd;
     double t0 = bl_time_now();   /* (the M product before it is timed in t_mmul) */
+    if (w->F) {   /* band solve: MUMPS LDL^T, in place */
+        if (Y != B) memmove(Y, B, sizeof(double) * (size_t)w->n * k);
+        int st = bl_ldl_solve(w->F, Y, k);
+        w->stats->t_solve += bl_time_now() - t0;
+        w->stats->nsolve_cols += k;
+        return st;
+    }
     dwrap(&bd, (double *)B, (size_t)w->n, (size_t)k);
     /* the workspaces are allocated here, checked: CHOLMOD 3.0 crashes when cholmod_solve2
      * itself fails to allocate Y (found by failure injection, tests/c/test_fault_inject.c) */

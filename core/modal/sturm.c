@@ -33,99 +33,6 @@
 
 #include "progress.h"
 
-#ifdef BL_HAVE_MUMPS
-#include <dmumps_c.h>
-#ifdef BL_HAVE_MPI
-#include <mpi.h>
-
-#include "par.h"
-#endif
-#include <stdlib.h>
-
-/* Inertia of A (CHOLMOD upper or lower symmetric) with MUMPS: INFOG(12) negative pivots.
- * perm (may be NULL): a fill-reducing order of A's pattern (CHOLMOD's Perm, row perm[k] is
- * the k-th pivot), given to MUMPS as its ordering (ICNTL(7) = 1) instead of computing one. */
-static int sturm_mumps(bl_ctx *ctx, const cholmod_sparse *A, double s, const int *perm,
-                       int *count)
-{
-    DMUMPS_STRUC_C id;
-    memset(&id, 0, sizeof id);
-    const int *Ap = A->p, *Ai = A->i;
-    const double *Ax = A->x;
-    int n = (int)A->nrow, nz = 0;
-    for (int j = 0; j < n; j++)
-        for (int p = Ap[j]; p < Ap[j + 1]; p++)
-            nz += (A->stype > 0 ? Ai[p] <= j : Ai[p] >= j);
-    int *irn = bl_malloc(ctx, sizeof(int) * (size_t)(nz + 1));
-    int *jcn = irn ? bl_malloc(ctx, sizeof(int) * (size_t)(nz + 1)) : NULL;
-    double *a = jcn ? bl_malloc(ctx, sizeof(double) * (size_t)(nz + 1)) : NULL;
-    int *pin = a && perm ? bl_malloc(ctx, sizeof(int) * (size_t)n) : NULL;
-    if (!irn || !jcn || !a || (perm && !pin)) {
-        bl_free(ctx, irn), bl_free(ctx, jcn), bl_free(ctx, a), bl_free(ctx, pin);
-        return bl_ctx_error(ctx, BL_ENOMEM, "Sturm check: out of memory (%d entries)", nz);
-    }
-    int k = 0;
-    for (int j = 0; j < n; j++)
-        for (int p = Ap[j]; p < Ap[j + 1]; p++)
-            if (A->stype > 0 ? Ai[p] <= j : Ai[p] >= j) {
-                irn[k] = Ai[p] + 1;   /* MUMPS is 1-based */
-                jcn[k] = j + 1;
-                a[k++] = Ax[p];
-            }
-#ifdef BL_HAVE_MPI
-    /* an MPI build links MUMPS's parallel library (the sequential one's MPI stubs would
-     * clash with MPI): one process, MPI_COMM_SELF, MPI started if needed (par.h) */
-    int pst = bl_par_init(ctx);
-    if (pst) {
-        bl_free(ctx, irn), bl_free(ctx, jcn), bl_free(ctx, a), bl_free(ctx, pin);
-        return pst;
-    }
-    id.comm_fortran = (MUMPS_INT)MPI_Comm_c2f(MPI_COMM_SELF);
-#else
-    id.comm_fortran = -987654;   /* USE_COMM_WORLD of the sequential MPI stub */
-#endif
-    id.par = 1;
-    id.sym = 2;                  /* general symmetric: LDL^T with 1x1/2x2 pivoting */
-    id.job = -1;
-    dmumps_c(&id);
-    id.icntl[0] = id.icntl[1] = id.icntl[2] = -1;   /* no output */
-    id.icntl[3] = 0;
-    id.icntl[13] = 50;           /* ICNTL(14): 50 % workspace relaxation */
-    id.icntl[30] = 1;            /* ICNTL(31) = 1: factors discarded (only the inertia is used) */
-    if (pin) {
-        for (int i = 0; i < n; i++) pin[perm[i]] = i + 1;   /* PERM_IN(i): pivot position of i */
-        id.icntl[6] = 1;         /* ICNTL(7) = 1: the given ordering */
-        id.perm_in = pin;
-    }
-    id.n = n;
-    id.nnz = nz;
-    id.irn = irn;
-    id.jcn = jcn;
-    id.a = a;
-    double t0 = bl_time_now();
-    id.job = 1;                  /* analysis */
-    dmumps_c(&id);
-    double t1 = bl_time_now();
-    if (id.infog[0] >= 0) {
-        id.job = 2;              /* factorization */
-        dmumps_c(&id);
-    }
-    if (getenv("BL_MODAL_TRACE"))
-        fprintf(stderr, "MUMPS analysis %.2f s factorization %.2f s ordering %d nnz(L) %g\n",
-                t1 - t0, bl_time_now() - t1, id.infog[6], (double)id.infog[28]);
-    int info1 = id.infog[0], info2 = id.infog[1], neg = id.infog[11];
-    id.job = -2;
-    dmumps_c(&id);
-    bl_free(ctx, irn), bl_free(ctx, jcn), bl_free(ctx, a), bl_free(ctx, pin);
-    if (info1 < 0)
-        return bl_ctx_error(ctx, info1 == -9 || info1 == -13 ? BL_ENOMEM : BL_ESINGULAR,
-                            "Sturm check: MUMPS LDL^T of K - s M at s = %.10g failed "
-                            "(INFOG(1) = %d, INFOG(2) = %d)", s, info1, info2);
-    *count = neg;
-    return BL_OK;
-}
-#endif
-
 /* LDL^T of A with CHOLMOD simplicial: count negative pivots. */
 static int sturm_ldl(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *A, double s, int *count,
                      double *minpiv)
@@ -203,13 +110,10 @@ int bl_sturm_count_perm(bl_ctx *ctx, cholmod_common *cc, cholmod_sparse *K, chol
     if (method == BL_STURM_AUTO) method = bl_sturm_have_mumps() ? BL_STURM_MUMPS : BL_STURM_CHOLMOD;
     bl_progress_begin(&pr, ctx, NULL, method == BL_STURM_MUMPS ? "modal: Sturm count (MUMPS "
                       "LDL^T)" : "modal: Sturm count (CHOLMOD LDL^T)", 0, "");
-#ifdef BL_HAVE_MUMPS
-    if (method == BL_STURM_MUMPS) st = sturm_mumps(ctx, A, s, perm, count);
-    else
-#endif
-    if (method == BL_STURM_MUMPS)
-        st = bl_ctx_error(ctx, BL_EUNSUP, "Sturm check: ballast was built without MUMPS");
-    else st = sturm_ldl(ctx, cc, A, s, count, &mp);
+    if (method == BL_STURM_MUMPS) {   /* mumps_ldl.c: factors discarded, inertia only */
+        bl_ldl *none = NULL;
+        st = bl_ldl_factor(ctx, A, s, perm, 0, &none, count);
+    } else st = sturm_ldl(ctx, cc, A, s, count, &mp);
     bl_progress_end(&pr);
     cholmod_free_sparse(&A, cc);
     if (!st) {

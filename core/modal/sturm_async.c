@@ -17,6 +17,7 @@
 
 #include <omp.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,6 +33,7 @@ struct bl_sturm_async {
     const int *perm;          /* borrowed (the iteration's factor ordering) or NULL */
     double s, t_run;
     int count, status;
+    atomic_int done;          /* set by the thread as its last act */
 };
 
 static void *sturm_thread(void *arg)
@@ -45,7 +47,13 @@ static void *sturm_thread(void *arg)
     a->status = bl_sturm_count_perm(a->ctx, &a->cc, a->K, a->M, a->s, BL_STURM_AUTO, a->perm,
                                     &a->count, NULL);
     a->t_run = bl_time_now() - t0;
+    atomic_store(&a->done, 1);
     return NULL;
+}
+
+int bl_sturm_async_done(const bl_sturm_async *a)
+{
+    return a && atomic_load(&((bl_sturm_async *)a)->done);
 }
 
 int bl_sturm_async_start(bl_ctx *ctx, cholmod_sparse *K, cholmod_sparse *M, double s,
@@ -71,6 +79,7 @@ int bl_sturm_async_start(bl_ctx *ctx, cholmod_sparse *K, cholmod_sparse *M, doub
     a->perm = perm;
     a->s = s;
     a->status = BL_ESTATE;
+    atomic_init(&a->done, 0);
     if (pthread_create(&a->th, NULL, sturm_thread, a) != 0) {   /* no thread: serial later */
         cholmod_finish(&a->cc);
         bl_ctx_free(&a->ctx);

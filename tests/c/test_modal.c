@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "bl_test.h"
 #include "modal.h"
@@ -274,6 +275,73 @@ static void release_pair(bl_modes *m[2], cholmod_sparse **K, cholmod_sparse **M,
     trip_free(tm);
 }
 
+/* Band solves (count = 0, fmin > 0, modal.c modal_band): the shift inside [fmin, fmax], a
+ * MUMPS LDL^T, Ritz pairs ordered by |theta|.  The modes equal the closed form and the
+ * solve with the shift below the spectrum (band = -1, which computes every mode below fmax);
+ * the run needs fewer right-hand sides; the counts prove it (sturm_count = the eigenvalues
+ * below fmax).  On the 3D grid the band holds repeated eigenvalues, both ends at gaps; a
+ * forced band (band = 1) starting low in the spectrum works too.  The count at fmin runs
+ * beside the run (forced, bar), before it (3D grid) or as the threads decide. */
+static void test_band(void)
+{
+    for (int c = 0; c < 3; c++) {
+        trip tk, tm;
+        double ref[400], h = 1.0 / 3001;
+        int lo, hi;   /* the band is ref[lo .. hi] (0-based, ascending) */
+        if (c < 2) {
+            rod1d(3000, 0, 0, &tk, &tm);
+            for (int k = 0; k < 400; k++) ref[k] = rod1d_lambda(k + 1, h, 0);
+            lo = c == 0 ? 199 : 5;
+            hi = c == 0 ? 229 : 39;
+        } else {
+            tensor_pair(3, 16, &tk, &tm);
+            tensor_lambdas(3, 16, 400, ref);
+            lo = 60, hi = 100;
+            while (ref[lo] - ref[lo - 1] < 1e-8 * ref[lo]) lo++;
+            while (ref[hi + 1] - ref[hi] < 1e-8 * ref[hi]) hi++;
+        }
+        cholmod_sparse *K = trip_to_sparse(&tk, &cc), *M = trip_to_sparse(&tm, &cc);
+        bl_modes *m[2] = {NULL, NULL};
+        bl_modal_stats s[2];
+        for (int b = 0; b < 2; b++) {
+            bl_modal_opts o;
+            bl_modal_opts_default(&o);
+            o.count = 0;
+            o.fmin = sqrt(0.5 * (ref[lo - 1] + ref[lo])) / (2 * M_PI);
+            o.fmax = sqrt(0.5 * (ref[hi] + ref[hi + 1])) / (2 * M_PI);
+            o.band = b ? (c == 1 ? 1 : 0) : -1;
+            if (b) o.sturm_beside = c == 0 ? 1 : c == 2 ? -1 : 0;   /* the count at fmin
+                                                   beside the run, serial, automatic */
+            int st = bl_modal_solve(ctx, &cc, K, M, &o, &m[b], &s[b]);
+            if (st) fprintf(stderr, "band %d/%d: %s\n", c, b, bl_ctx_message(ctx));
+            ASSERT_EQ_INT(st, 0);
+        }
+        if (m[0] && m[1]) {
+            ASSERT_EQ_INT(s[0].band, 0);
+            ASSERT_EQ_INT(s[1].band, 1);
+            ASSERT_EQ_INT(m[1]->nmodes, hi - lo + 1);
+            ASSERT_EQ_INT(m[0]->nmodes, hi - lo + 1);
+            ASSERT_EQ_INT(m[1]->sturm_count, hi + 1);
+            ASSERT_TRUE(m[1]->shift > ref[lo] && m[1]->shift < ref[hi]);
+            double rmax = 0;
+            for (int k = 0; k < m[1]->nmodes; k++) {
+                ASSERT_NEAR(m[1]->lambda[k], ref[lo + k], 1e-10 * ref[lo + k]);
+                ASSERT_NEAR(m[1]->lambda[k], m[0]->lambda[k], 1e-10 * ref[lo + k]);
+                rmax = fmax(rmax, m[1]->resid[k]);
+            }
+            ASSERT_TRUE(rmax <= 1e-8);
+            ASSERT_TRUE(m[1]->orth_err <= 1e-10);
+            check_kept_figures(K, M, m[1]);
+            if (c != 1) ASSERT_TRUE(s[1].nsolve_cols < s[0].nsolve_cols);
+            printf("band %s: modes %d..%d, shift %.6g: %d right-hand sides (shift below: %d), "
+                   "%d LDL^T, %.2f s (%.2f s)\n", c == 2 ? "3D grid" : c ? "bar, forced" : "bar",
+                   lo + 1, hi + 1, m[1]->shift, s[1].nsolve_cols, s[0].nsolve_cols, s[1].nsturm,
+                   s[1].t_total, s[0].t_total);
+        }
+        release_pair(m, &K, &M, &tk, &tm);
+    }
+}
+
 /* One thread or two (OpenBLAS in the factorization, solves, Gram-Schmidt and Rayleigh-Ritz): the same modes -- eigenvalues to rounding, eigenvectors equal up to
  * sign, the same Sturm count. */
 static void test_threads(void)
@@ -367,6 +435,71 @@ static void test_sturm_beside(void)
     }
 }
 
+/* A vector pencil whose 3 x 3 node blocks store explicit zeros off the diagonal, as the
+ * assembly stores a solid's consistent mass (the pattern of K; a mass entry couples only
+ * like DOF of two nodes): bl_modal_work_set_mass keeps a copy without the zeros -- a third
+ * of the entries here -- whose products equal those of M bit for bit, and the solve on the
+ * pencil gives the closed form: every eigenvalue of the 2D grid three times. */
+static void test_pruned_mass(void)
+{
+    trip k1, m1, tk, tm;
+    tensor_pair(2, 30, &k1, &m1);
+    trip_init(&tk, 3 * k1.n);
+    trip_init(&tm, 3 * m1.n);
+    for (int t = 0; t < 2; t++) {
+        const trip *a = t ? &m1 : &k1;
+        trip *c = t ? &tm : &tk;
+        for (int p = 0; p < a->nz; p++)
+            for (int r = 0; r < 3; r++)
+                for (int q = 0; q < 3; q++)
+                    trip_add(c, 3 * a->i[p] + r, 3 * a->j[p] + q, r == q ? a->x[p] : 0.0);
+    }
+    cholmod_sparse *K = trip_to_sparse(&tk, &cc), *M = trip_to_sparse(&tm, &cc);
+    bl_modal_stats ws;
+    bl_modal_work w;
+    memset(&ws, 0, sizeof ws);
+    bl_modal_work_init(&w, ctx, &cc, (int)M->nrow, 0, &ws);
+    ASSERT_EQ_INT(bl_modal_work_set_mass(&w, M), 0);
+    ASSERT_TRUE(w.M != M && w.M == w.Mp);
+    size_t nz_all = cholmod_nnz(M, &cc), nz_kept = w.Mp ? cholmod_nnz(w.Mp, &cc) : 0, nz_true = 0;
+    for (size_t p = 0; p < nz_all; p++) nz_true += ((double *)M->x)[p] != 0.0;
+    ASSERT_EQ_INT((long)nz_kept, (long)nz_true);
+    ASSERT_TRUE(3 * nz_kept <= nz_all + M->nrow);   /* a third, the diagonal blocks aside */
+    int n = (int)M->nrow, k = 5;
+    double *X = malloc(sizeof(double) * (size_t)n * k), *Y0 = malloc(sizeof(double) * (size_t)n * k),
+           *Y1 = malloc(sizeof(double) * (size_t)n * k);
+    for (int i = 0; i < n * k; i++) X[i] = sin(0.37 * i + 1.0);
+    cholmod_sparse *Mp = w.M;
+    w.M = M;
+    ASSERT_EQ_INT(bl_modal_mmul(&w, M, X, Y0, k), 0);
+    ASSERT_EQ_INT(bl_modal_mmul(&w, Mp, X, Y1, k), 0);
+    ASSERT_TRUE(memcmp(Y0, Y1, sizeof(double) * (size_t)n * k) == 0);
+    w.M = Mp;
+    ASSERT_EQ_INT(bl_modal_work_set_mass(&w, M), 0);   /* again: the same copy is kept */
+    ASSERT_TRUE(w.M == Mp);
+    bl_modal_work_free(&w);
+    free(X);
+    free(Y0);
+    free(Y1);
+    cholmod_free_sparse(&K, &cc);
+    cholmod_free_sparse(&M, &cc);
+    bl_modal_opts o;
+    bl_modal_opts_default(&o);
+    o.count = 24;
+    bl_modes *m = solve(&tk, &tm, &o, "2D grid x 3 DOF, M zeros");
+    if (m) {
+        double ref[64];
+        tensor_lambdas(2, 30, m->nmodes / 3 + 2, ref);
+        ASSERT_TRUE(m->nmodes >= o.count && m->nmodes % 3 == 0);
+        for (int j = 0; j < m->nmodes && j / 3 < 64; j++) ASSERT_NEAR(m->lambda[j], ref[j / 3], 1e-9 * ref[j / 3]);
+    }
+    bl_modes_free(&m);
+    trip_free(&k1);
+    trip_free(&m1);
+    trip_free(&tk);
+    trip_free(&tm);
+}
+
 /* With static corrections the modes keep the figures measured while locking and only the
  * enrichment columns are measured afterwards: all of them must equal a fresh computation of
  * every column (bl_modal_residuals). */
@@ -415,10 +548,12 @@ int main(void)
     test_tensor(2, 60, 40);
     test_tensor(3, 16, 50);
     test_range();
+    test_band();
     test_range_inertia();
     test_threads();
     test_sturm_beside();
     test_enrich_figures();
+    test_pruned_mass();
     test_free_shift(2000);
     test_free_shift(300);
     test_purify_modes();

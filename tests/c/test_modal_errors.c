@@ -42,6 +42,17 @@ static void test_counts(cholmod_sparse *K, cholmod_sparse *M, int n)
     o.fmax = 2;
     ASSERT_EQ_INT(run(K, M, &o), BL_EINVAL);
     ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "bad frequency range");
+    bl_modal_opts_default(&o);   /* band = 1: a range with fmin > 0, no enrich, no shift */
+    o.band = 1;
+    ASSERT_EQ_INT(run(K, M, &o), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "band = 1 needs a range solve");
+    o.count = 0;
+    o.fmin = 1;
+    o.fmax = 2;
+    o.shift_set = 1;
+    o.shift = -1;
+    ASSERT_EQ_INT(run(K, M, &o), BL_EINVAL);
+    ASSERT_STR_CONTAINS(bl_ctx_message(ctx), "nor a shift");
     bl_modal_opts_default(&o);
     int bad = n;
     o.enrich = &bad;

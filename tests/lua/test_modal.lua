@@ -184,4 +184,33 @@ do   -- an Euler-Bernoulli cantilever (k = 0) of 240 elements takes the Lanczos 
   T.check(em.orth_error < 1e-12, "orthogonal after purification")
 end
 
+do   -- a band solve (range with fmin >= fmax / sqrt 2): the shift inside the range, its own
+  -- LDL^T; the same modes as the shift below the spectrum (band = false), the Timoshenko
+  -- bending frequencies 12..14 (each doubled) among them, and the count proves it.
+  local bm = ballast.model()
+  bm:material{ name = "steel", E = E, nu = nu, rho = rho }
+  bm:section{ name = "sq", rectangle = { h, h } }
+  bm:beam{ from = {0, 0, 0}, to = {L, 0, 0}, n = 400, section = "sq", material = "steel" }
+  bm:fix{ nodes = bm:select{ near = {0, 0, 0} }, dof = "ux,uy,uz,rx" }
+  bm:fix{ nodes = bm:select{ near = {L, 0, 0} }, dof = "uy,uz,rx" }
+  local lo = 0.5 * (timoshenko_ss(11) + timoshenko_ss(12))
+  local hi = 0.5 * (timoshenko_ss(14) + timoshenko_ss(15))
+  local inb = bm:modal{ range = { lo, hi }, check = false }
+  local below = bm:modal{ range = { lo, hi }, band = false, check = false }
+  T.check(inb.stats.band == 1 and below.stats.band == 0, "band path chosen (fmin >= fmax / sqrt 2), and refused")
+  T.check(inb.count == below.count and inb.count >= 6, "same count: " .. inb.count .. " / " .. below.count)
+  for j = 1, math.min(inb.count, below.count) do
+    T.near(inb.frequencies[j], below.frequencies[j], 1e-9, "band mode " .. j .. " = shift-below mode")
+  end
+  for n = 12, 14 do
+    local fe, best = timoshenko_ss(n), math.huge
+    for j = 1, inb.count do best = math.min(best, math.abs(inb.frequencies[j] - fe) / fe) end
+    T.check(best <= 1e-3, "Timoshenko bending mode " .. n .. " in the band (FE vs continuum): " .. best)
+  end
+  T.check(inb.max_residual <= 1e-8 and inb.orth_error <= 1e-10, "band quality figures")
+  T.check(inb.stats.rhs < below.stats.rhs, "fewer right-hand sides: " .. inb.stats.rhs .. " < " .. below.stats.rhs)
+  T.raises(function() bm:modal{ range = { lo, hi }, band = "yes" } end, "field 'band' must be true", "band not a boolean")
+  T.raises(function() bm:modal{ count = 5, band = true } end, "field 'band' needs range", "band with count")
+end
+
 T.done()
