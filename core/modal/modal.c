@@ -416,13 +416,18 @@ static int lz_band_count(lz *z)
     double tw = bl_time_now();
     bl_modal_work_sturm_join(w);
     w->stats->t_sturm += bl_time_now() - tw;
-    if (!w->sturm_have || w->sturm_status != BL_OK)
-        return bl_ctx_error(w->ctx, w->sturm_have ? w->sturm_status : BL_ESTATE, "modal: the "
-                            "inertia count at the band's lower end failed");
-    z->band_n = z->band_nb - w->sturm_cnt;
+    int cnt = w->sturm_cnt;
+    if (!w->sturm_have || w->sturm_status != BL_OK) {   /* the thread failed: count here */
+        tw = bl_time_now();
+        int st = bl_sturm_count(w->ctx, w->cc, w->K, w->M, z->band_lo, &cnt, NULL);
+        w->stats->t_sturm += bl_time_now() - tw;
+        w->stats->nsturm++;
+        if (st) return st;
+    }
+    z->band_n = z->band_nb - cnt;
     return z->band_n >= 0 ? BL_OK : bl_ctx_error(w->ctx, BL_ESTATE, "modal: inertia counts "
                                                  "disagree (%d below the band's top, %d below "
-                                                 "its bottom)", z->band_nb, w->sturm_cnt);
+                                                 "its bottom)", z->band_nb, cnt);
 }
 
 /* Thick restart with locking.  Returns status; *done set when nev pairs are locked. */
