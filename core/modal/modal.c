@@ -1135,6 +1135,8 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
         st = modal_band(w, K, o, &q, out);
         have_q = q.res != NULL;
         modal_q_free(w->ctx, &q);
+        if (!st && o->trunc_nf > 0)   /* sigma inside the band: the outputs become NAN */
+            st = modal_truncation_hook(w, o, *out);
         if (!st && !have_q) {
             double t0 = bl_time_now();
             st = bl_modal_residuals_from(w->ctx, w->cc, K, M, *out, 0);

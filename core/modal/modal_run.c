@@ -70,6 +70,7 @@ static int trunc_patterns(bl_ctx *ctx, bl_assembly *a, const bl_model *m,
         bl_free(ctx, rn);
         return BL_ENOMEM;
     }
+    for (int k = 0; k < 3 * t->nf; k++) t->out[k] = NAN;   /* "not computed" until the solve */
     if (t->has_loads) {
         t->node[0] = -1;
         memcpy(*F, a->f, sizeof(double) * (size_t)n);

@@ -193,9 +193,10 @@ do   -- a band solve (range with fmin >= fmax / sqrt 2): the shift inside the ra
   bm:beam{ from = {0, 0, 0}, to = {L, 0, 0}, n = 400, section = "sq", material = "steel" }
   bm:fix{ nodes = bm:select{ near = {0, 0, 0} }, dof = "ux,uy,uz,rx" }
   bm:fix{ nodes = bm:select{ near = {L, 0, 0} }, dof = "uy,uz,rx" }
+  bm:load{ nodes = bm:select{ near = {L / 3, 0, 0} }, force = {0, 0, -1e4} }   -- a truncation pattern
   local lo = 0.5 * (timoshenko_ss(11) + timoshenko_ss(12))
   local hi = 0.5 * (timoshenko_ss(14) + timoshenko_ss(15))
-  local inb = bm:modal{ range = { lo, hi }, check = false }
+  local inb = bm:modal{ range = { lo, hi } }   -- check = true (default): no figure for a shifted solve
   local below = bm:modal{ range = { lo, hi }, band = false, check = false }
   T.check(inb.stats.band == 1 and below.stats.band == 0, "band path chosen (fmin >= fmax / sqrt 2), and refused")
   T.check(inb.count == below.count and inb.count >= 6, "same count: " .. inb.count .. " / " .. below.count)
@@ -208,6 +209,7 @@ do   -- a band solve (range with fmin >= fmax / sqrt 2): the shift inside the ra
     T.check(best <= 1e-3, "Timoshenko bending mode " .. n .. " in the band (FE vs continuum): " .. best)
   end
   T.check(inb.max_residual <= 1e-8 and inb.orth_error <= 1e-10, "band quality figures")
+  T.check(inb.truncation == nil, "no truncation figure from a band solve (sigma inside the band)")
   T.check(inb.stats.rhs < below.stats.rhs, "fewer right-hand sides: " .. inb.stats.rhs .. " < " .. below.stats.rhs)
   T.raises(function() bm:modal{ range = { lo, hi }, band = "yes" } end, "field 'band' must be true", "band not a boolean")
   T.raises(function() bm:modal{ count = 5, band = true } end, "field 'band' needs range", "band with count")
