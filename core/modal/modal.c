@@ -1038,6 +1038,12 @@ static int modal_band(bl_modal_work *w, cholmod_sparse *K, const bl_modal_opts *
     int N = band.band_n >= 0 ? band.band_n : 2 * (nb - nsig) + 4;
     int nev = N + (N / 4 > 4 ? N / 4 : 4);   /* pairs just outside converge too */
     if (nev > w->n - 1) nev = w->n - 1;
+    {   /* the memory limit, as for a count solve: the factor is made, the basis not yet */
+        int b = 0, mmax = 0;
+        lz_sizes(o, nev + 8, w->n, &b, &mmax);
+        w->est_cols = mmax + 9 * b + 2 * (nev + 1);
+        if ((st = bl_modal_memory_check(w, bl_ldl_nnz(w->F))) != 0) return st;
+    }
     double *lam = NULL, *X = NULL;
     st = modal_lanczos(w, o, N, nev, &band, &nfound, &lam, &X, q);
     N = band.band_n;

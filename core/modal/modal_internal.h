@@ -122,6 +122,7 @@ typedef struct bl_ldl bl_ldl;
 int bl_ldl_factor(bl_ctx *ctx, const cholmod_sparse *A, double s, const int *perm, int keep,
                   bl_ldl **out, int *neg);
 int bl_ldl_solve(bl_ldl *f, double *Y, int k);
+double bl_ldl_nnz(const bl_ldl *f);   /* entries in the kept factors (MUMPS INFOG(29)) */
 void bl_ldl_free(bl_ldl **f);
 /* 1 once the thread has finished (join then does not wait); 0 while it runs or for NULL. */
 int bl_sturm_async_done(const bl_sturm_async *a);

@@ -126,6 +126,12 @@ int bl_ldl_factor(bl_ctx *ctx, const cholmod_sparse *A, double s, const int *per
     return BL_OK;
 }
 
+double bl_ldl_nnz(const bl_ldl *f)
+{
+    double e = f ? (double)f->id.infog[28] : 0;   /* INFOG(29): entries in the factors */
+    return e < 0 ? -e * 1e6 : e;                  /* (negative: millions of entries) */
+}
+
 int bl_ldl_solve(bl_ldl *f, double *Y, int k)
 {
     DMUMPS_STRUC_C *id = &f->id;
@@ -162,5 +168,11 @@ int bl_ldl_solve(bl_ldl *f, double *Y, int k)
 }
 
 void bl_ldl_free(bl_ldl **pf) { *pf = NULL; }
+
+double bl_ldl_nnz(const bl_ldl *f)
+{
+    (void)f;
+    return 0;
+}
 
 #endif

@@ -212,6 +212,10 @@ do   -- a band solve (range with fmin >= fmax / sqrt 2): the shift inside the ra
   T.check(inb.truncation == nil, "no truncation figure from a band solve (sigma inside the band)")
   T.check(inb.stats.rhs < below.stats.rhs, "fewer right-hand sides: " .. inb.stats.rhs .. " < " .. below.stats.rhs)
   T.raises(function() bm:modal{ range = { lo, hi }, band = "yes" } end, "field 'band' must be true", "band not a boolean")
+  ballast.options{ memory = 1e5 }   -- the budget holds for band solves too
+  local ok, err = pcall(bm.modal, bm, { range = { lo, hi } })
+  ballast.options{ memory = false }
+  T.check(not ok and tostring(err):find("the solve needs about", 1, true), "band solve refused beyond the memory budget: " .. tostring(err))
   T.raises(function() bm:modal{ count = 5, band = true } end, "field 'band' needs range", "band with count")
 end
 
