@@ -60,9 +60,7 @@ typedef struct lz {
     int accept_op;  /* stagnation: lock on the operator test alone (purification follows) */
     int band;       /* 1: band run (modal_band), the shift inside [band_lo, band_hi); Ritz
                        pairs are ordered by |theta| (both sides) */
-    int band_n;     /*   the eigenvalues in the band; -1 until the count at band_lo, which
-                       runs beside, gives band_nb minus it */
-    int band_nb;
+    int band_n;     /*   the eigenvalues in the band (by inertia) */
     double band_lo, band_hi;
 } lz;
 
@@ -408,28 +406,6 @@ static int lz_band_held(const lz *z, const double *td, int nconv)
     return held;
 }
 
-/* Band run whose count at band_lo runs beside (modal_band): wait for it, then band_n =
- * nu(band_hi) - nu(band_lo) (band_nb holds the first). */
-static int lz_band_count(lz *z)
-{
-    bl_modal_work *w = z->w;
-    double tw = bl_time_now();
-    bl_modal_work_sturm_join(w);
-    w->stats->t_sturm += bl_time_now() - tw;
-    int cnt = w->sturm_cnt;
-    if (!w->sturm_have || w->sturm_status != BL_OK) {   /* the thread failed: count here */
-        tw = bl_time_now();
-        int st = bl_sturm_count(w->ctx, w->cc, w->K, w->M, z->band_lo, &cnt, NULL);
-        w->stats->t_sturm += bl_time_now() - tw;
-        w->stats->nsturm++;
-        if (st) return st;
-    }
-    z->band_n = z->band_nb - cnt;
-    return z->band_n >= 0 ? BL_OK : bl_ctx_error(w->ctx, BL_ESTATE, "modal: inertia counts "
-                                                 "disagree (%d below the band's top, %d below "
-                                                 "its bottom)", z->band_nb, cnt);
-}
-
 /* Thick restart with locking.  Returns status; *done set when nev pairs are locked. */
 static int lz_restart(lz *z, int nev, int keep_total, double tol, int *done)
 {
@@ -468,10 +444,6 @@ static int lz_restart(lz *z, int nev, int keep_total, double tol, int *done)
     lz_rotate(z, Y, na, kk);
     st = lz_true_check(z, td, &nconv);
     if (st) {
-        bl_free(w->ctx, S);
-        return st;
-    }
-    if (z->band && z->band_n < 0 && (st = lz_band_count(z)) != 0) {
         bl_free(w->ctx, S);
         return st;
     }
@@ -744,7 +716,6 @@ static int modal_lanczos(bl_modal_work *w, const bl_modal_opts *o, int count, in
     if (band) {   /* band run: nev sizes the basis, the counts end it */
         z.band = 1;
         z.band_n = band->band_n;
-        z.band_nb = band->band_nb;
         z.band_lo = band->band_lo;
         z.band_hi = band->band_hi;
     }
@@ -762,7 +733,6 @@ static int modal_lanczos(bl_modal_work *w, const bl_modal_opts *o, int count, in
         st = lz_run(&z, o, nev, 0);
     }
     if (!st && open < 0) st = BL_ENOMEM;
-    if (band) band->band_n = z.band_n;
     int *order = st ? NULL : bl_malloc(w->ctx, sizeof(int) * (size_t)(z.nlock > 0 ? z.nlock : 1));
     if (!st && !order) st = BL_ENOMEM;
     /* a Sturm count still running beside ends before the sorted copies of the pairs are
@@ -1007,36 +977,26 @@ static int modal_band(bl_modal_work *w, cholmod_sparse *K, const bl_modal_opts *
                             "below the shift %.6g Hz but %d below %.6g Hz", nsig,
                             sqrt(w->sigma) / (2 * M_PI), nb, o->fmax);
     if ((st = bl_ctx_check_interrupt(w->ctx, "the factorization of K - sigma M")) != 0) return st;
-    /* nu(lambda_a): beside the run on a second core (the run waits for it at the first
-     * restart, sturm_async.c), else now */
+    /* nu(lambda_a), now: not beside the run -- two MUMPS instances must never run at once
+     * (its Fortran modules keep global state; two factorizations in two threads crashed in
+     * DMUMPS_LOAD_INIT), and the run's block solves are MUMPS solves */
+    double t0 = bl_time_now();
+    int na = 0;
+    st = bl_sturm_count(w->ctx, w->cc, K, w->M, la, &na, NULL);
+    w->stats->t_sturm += bl_time_now() - t0;
+    w->stats->nsturm++;
+    if (st) return st;
+    if (nb - na < 0 || nsig < na)
+        return bl_ctx_error(w->ctx, BL_ESTATE, "modal: inertia counts disagree: %d below "
+                            "%.6g Hz, %d below the shift, %d below %.6g Hz", na, o->fmin, nsig,
+                            nb, o->fmax);
+    if (nb == na) return modal_band_empty(w, o, la, lb, nb, out);
     lz band = {0};
-    band.band_n = -1;
-    band.band_nb = nb;
+    band.band_n = nb - na;
     band.band_lo = la;
     band.band_hi = lb;
-    if (o->sturm_beside > 0 || (o->sturm_beside == 0 && w->stats->threads >= 2)) {
-        if ((st = bl_sturm_async_start(w->ctx, K, w->M, la, NULL, &w->sturm_async)) != 0)
-            return st;
-        if (w->sturm_async) openblas_set_num_threads(1);
-    }
-    if (!w->sturm_async) {
-        double t0 = bl_time_now();
-        int na = 0;
-        st = bl_sturm_count(w->ctx, w->cc, K, w->M, la, &na, NULL);
-        w->stats->t_sturm += bl_time_now() - t0;
-        w->stats->nsturm++;
-        if (st) return st;
-        band.band_n = nb - na;
-        if (band.band_n < 0 || nsig < na)
-            return bl_ctx_error(w->ctx, BL_ESTATE, "modal: inertia counts disagree: %d below "
-                                "%.6g Hz, %d below the shift, %d below %.6g Hz", na, o->fmin,
-                                nsig, nb, o->fmax);
-        if (band.band_n == 0) return modal_band_empty(w, o, la, lb, nb, out);
-    }
-    /* the basis is sized for twice the count above the shift (known: nb - nsig) -- the
-     * density of a solid's spectrum grows with lambda, so the lower half holds fewer */
-    int N = band.band_n >= 0 ? band.band_n : 2 * (nb - nsig) + 4;
-    int nev = N + (N / 4 > 4 ? N / 4 : 4);   /* pairs just outside converge too */
+    int N = band.band_n, nev = N + (N / 4 > 4 ? N / 4 : 4);   /* the basis: pairs just
+                                                           outside the band converge too */
     if (nev > w->n - 1) nev = w->n - 1;
     {   /* the memory limit, as for a count solve: the factor is made, the basis not yet */
         int b = 0, mmax = 0;
@@ -1046,8 +1006,7 @@ static int modal_band(bl_modal_work *w, cholmod_sparse *K, const bl_modal_opts *
     }
     double *lam = NULL, *X = NULL;
     st = modal_lanczos(w, o, N, nev, &band, &nfound, &lam, &X, q);
-    N = band.band_n;
-    int first = 0, end = 0, below = 0, na = nb - N;
+    int first = 0, end = 0, below = 0;
     if (!st) {
         while (first < nfound && lam[first] < la) first++;
         end = first;
@@ -1062,8 +1021,7 @@ static int modal_band(bl_modal_work *w, cholmod_sparse *K, const bl_modal_opts *
      * test measured X^T M X over one triangle in basis order, and here (|theta| order) that
      * is not the result's upper triangle -- equal up to rounding, but not the same figure */
     modal_q_free(w->ctx, q);
-    if (!st && N == 0) st = modal_band_empty(w, o, la, lb, nb, out);
-    else if (!st) st = modal_pack(w, o, lam, X, first, end, q, out);
+    if (!st) st = modal_pack(w, o, lam, X, first, end, q, out);
     if (!st) {
         (*out)->sturm_count = nb;   /* nb eigenvalues below lambda_b: na + the band's N */
         (*out)->sturm_shift = lb;

@@ -280,8 +280,7 @@ static void release_pair(bl_modes *m[2], cholmod_sparse **K, cholmod_sparse **M,
  * solve with the shift below the spectrum (band = -1, which computes every mode below fmax);
  * the run needs fewer right-hand sides; the counts prove it (sturm_count = the eigenvalues
  * below fmax).  On the 3D grid the band holds repeated eigenvalues, both ends at gaps; a
- * forced band (band = 1) starting low in the spectrum works too.  The count at fmin runs
- * beside the run (forced, bar), before it (3D grid) or as the threads decide. */
+ * forced band (band = 1) starting low in the spectrum works too. */
 static void test_band(void)
 {
     for (int c = 0; c < 3; c++) {
@@ -310,8 +309,6 @@ static void test_band(void)
             o.fmin = sqrt(0.5 * (ref[lo - 1] + ref[lo])) / (2 * M_PI);
             o.fmax = sqrt(0.5 * (ref[hi] + ref[hi + 1])) / (2 * M_PI);
             o.band = b ? (c == 1 ? 1 : 0) : -1;
-            if (b) o.sturm_beside = c == 0 ? 1 : c == 2 ? -1 : 0;   /* the count at fmin
-                                                   beside the run, serial, automatic */
             int st = bl_modal_solve(ctx, &cc, K, M, &o, &m[b], &s[b]);
             if (st) fprintf(stderr, "band %d/%d: %s\n", c, b, bl_ctx_message(ctx));
             ASSERT_EQ_INT(st, 0);
