@@ -129,10 +129,9 @@ static int write_inp(const bl_model *m, const char *path, int nmodes, double fmi
     if (bl_io_write_inp(m, path) != 0) return -1;
     FILE *f = fopen(path, "a");
     if (!f) return -1;
-    if (fmax > 0)
-        fprintf(f, "*STEP\n*FREQUENCY,SOLVER=SPOOLES\n%d, %.9g, %.9g\n*END STEP\n", nmodes,
-                fmin, fmax);
-    else fprintf(f, "*STEP\n*FREQUENCY,SOLVER=SPOOLES\n%d\n*END STEP\n", nmodes);
+    fprintf(f, "*STEP\n*FREQUENCY,SOLVER=SPOOLES\n%d", nmodes);
+    if (fmax > 0) fprintf(f, ", %.9g, %.9g", fmin, fmax);
+    fprintf(f, "\n*END STEP\n");
     return fclose(f);
 }
 

@@ -707,7 +707,7 @@ static int modal_purify_if_needed(bl_modal_work *w, const bl_modal_opts *o, int 
 
 /* Iterative path: fills *lam (ascending, nfound) and *X (n x nfound). */
 static int modal_lanczos(bl_modal_work *w, const bl_modal_opts *o, int count, int nev,
-                         lz *band, int *nfound, double **lam, double **X, modal_q *q)
+                         const lz *band, int *nfound, double **lam, double **X, modal_q *q)
 {
     lz z;
     memset(&z, 0, sizeof z);
@@ -901,13 +901,22 @@ static int modal_finish(bl_modal_work *w, const bl_modal_opts *o, cholmod_sparse
 }
 
 /* Range mode: the number of eigenvalues below (2 pi fmax)^2 by inertia. */
-static int modal_range_count(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
-                             const bl_modal_opts *o, int *count)
+/* *count = the eigenvalues below s by one inertia factorization, timed in the stats. */
+static int modal_inertia(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M, double s,
+                         int *count)
 {
-    double t0 = bl_time_now(), s = pow(2 * M_PI * o->fmax, 2);
+    double t0 = bl_time_now();
     int st = bl_sturm_count(w->ctx, w->cc, K, M, s, count, NULL);
     w->stats->t_sturm += bl_time_now() - t0;
     w->stats->nsturm++;
+    return st;
+}
+
+static int modal_range_count(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
+                             const bl_modal_opts *o, int *count)
+{
+    double s = pow(2 * M_PI * o->fmax, 2);
+    int st = modal_inertia(w, K, M, s, count);
     if (!st) {
         w->range_s = s;
         w->range_n = *count;
@@ -980,13 +989,9 @@ static int modal_band(bl_modal_work *w, cholmod_sparse *K, const bl_modal_opts *
     /* nu(lambda_a), now: not beside the run -- two MUMPS instances must never run at once
      * (its Fortran modules keep global state; two factorizations in two threads crashed in
      * DMUMPS_LOAD_INIT), and the run's block solves are MUMPS solves */
-    double t0 = bl_time_now();
     int na = 0;
-    st = bl_sturm_count(w->ctx, w->cc, K, w->M, la, &na, NULL);
-    w->stats->t_sturm += bl_time_now() - t0;
-    w->stats->nsturm++;
-    if (st) return st;
-    if (nb - na < 0 || nsig < na)
+    if ((st = modal_inertia(w, K, w->M, la, &na)) != 0) return st;
+    if (nsig < na)   /* (nsig <= nb was checked) */
         return bl_ctx_error(w->ctx, BL_ESTATE, "modal: inertia counts disagree: %d below "
                             "%.6g Hz, %d below the shift, %d below %.6g Hz", na, o->fmin, nsig,
                             nb, o->fmax);
@@ -1095,34 +1100,24 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
             return st;
         }
     }
-    if (modal_band_wanted(w, o)) {
+    if (modal_band_wanted(w, o)) {   /* its own factorization, counts and proof */
         st = modal_band(w, K, o, &q, out);
-        have_q = q.res != NULL;
-        modal_q_free(w->ctx, &q);
-        if (!st && o->trunc_nf > 0)   /* sigma inside the band: the outputs become NAN */
-            st = modal_truncation_hook(w, o, *out);
-        if (!st && !have_q) {
-            double t0 = bl_time_now();
-            st = bl_modal_residuals_from(w->ctx, w->cc, K, M, *out, 0);
-            w->stats->t_resid += bl_time_now() - t0;
+    } else {
+        if (w->n <= BL_MODAL_DENSE_MAX) w->est_cols = 3 * w->n;
+        else {   /* the Lanczos basis and its blocks, the sorted pairs and the modes' copy */
+            int b = 0, mmax = 0;
+            lz_sizes(o, count + 9, w->n, &b, &mmax);
+            w->est_cols = mmax + 9 * b + 2 * (count + 1) + o->nenrich;
         }
-        if (st) bl_modes_free(out);
-        return st;
+        if ((st = bl_modal_work_factor(w, K, M, o->progress_out)) != 0) return st;
+        /* the Sturm LDL^T beside the iteration: count solves on the Lanczos path, with a
+         * second core (or asked for) */
+        if (o->sturm && w->range_n < 0 && w->n > BL_MODAL_DENSE_MAX && count < w->n &&
+            (o->sturm_beside > 0 || (o->sturm_beside == 0 && w->stats->threads >= 2)))
+            w->sturm_want = count;
+        if ((st = modal_compute(w, o, count, &nfound, &lam, &X, &nret, &q)) == 0)
+            st = modal_finish(w, o, K, M, lam, X, nfound, nret, &q, out);
     }
-    if (w->n <= BL_MODAL_DENSE_MAX) w->est_cols = 3 * w->n;
-    else {   /* the Lanczos basis and its blocks, the sorted pairs and the modes' copy */
-        int b = 0, mmax = 0;
-        lz_sizes(o, count + 9, w->n, &b, &mmax);
-        w->est_cols = mmax + 9 * b + 2 * (count + 1) + o->nenrich;
-    }
-    if ((st = bl_modal_work_factor(w, K, M, o->progress_out)) != 0) return st;
-    /* the Sturm LDL^T beside the iteration: count solves on the Lanczos path, with a
-     * second core (or asked for) */
-    if (o->sturm && w->range_n < 0 && w->n > BL_MODAL_DENSE_MAX && count < w->n &&
-        (o->sturm_beside > 0 || (o->sturm_beside == 0 && w->stats->threads >= 2)))
-        w->sturm_want = count;
-    if ((st = modal_compute(w, o, count, &nfound, &lam, &X, &nret, &q)) == 0)
-        st = modal_finish(w, o, K, M, lam, X, nfound, nret, &q, out);
     have_q = q.res != NULL;   /* the modes' figures are measured: only enrichment's left */
     /* *out holds copies of the pairs: release them before the enrichment's n x k blocks
      * (the peak memory of a large enriched solve) */
@@ -1130,7 +1125,8 @@ static int modal_solve_body(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse 
     bl_free(w->ctx, lam);
     bl_free(w->ctx, X);
     if (!st && o->nenrich > 0) st = bl_modal_enrich_work(w, K, M, o->enrich, o->nenrich, out);
-    if (!st && o->trunc_nf > 0)   /* truncation check with this factorization (sigma = 0) */
+    if (!st && o->trunc_nf > 0)   /* truncation check with this factorization (sigma = 0;
+                                      a band's sigma inside it: the outputs become NAN) */
         st = modal_truncation_hook(w, o, *out);
     if (!st && (!have_q || o->nenrich > 0)) {
         double t0 = bl_time_now();

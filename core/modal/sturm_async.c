@@ -53,7 +53,7 @@ static void *sturm_thread(void *arg)
 
 int bl_sturm_async_done(const bl_sturm_async *a)
 {
-    return a && atomic_load(&((bl_sturm_async *)a)->done);
+    return a && atomic_load(&a->done);
 }
 
 int bl_sturm_async_start(bl_ctx *ctx, cholmod_sparse *K, cholmod_sparse *M, double s,
