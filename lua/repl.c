@@ -22,6 +22,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/select.h>
 #include <termios.h>
 #include <unistd.h>
@@ -59,9 +61,35 @@ static void line_handler(char *line)
     rl_callback_handler_remove();
 }
 
+/* Between two prompts the terminal is in its own (canonical) mode: readline prepares its
+ * mode in rl_callback_handler_install and restores the saved one when a line ends. A
+ * Ctrl-D typed in that window -- during a computation, or sent ahead of the prompt -- is
+ * taken by the line discipline as an end-of-file marker, which Linux's n_tty keeps in its
+ * buffer as a NUL byte; once readline switches to its mode that byte is plain data (C-@),
+ * not EOF, and the REPL would wait. So, still in canonical mode: if input is readable but
+ * holds no bytes before the next line end (FIONREAD counts none), the next thing waiting is
+ * such a marker; a read() then returns 0 and consumes it. New input can only follow it, so
+ * the read cannot take a byte of a real line. */
+static int pending_tty_eof(void)
+{
+    struct termios t;
+    if (tcgetattr(STDIN_FILENO, &t) != 0 || !(t.c_lflag & ICANON)) return 0;
+    struct pollfd pfd = {.fd = STDIN_FILENO, .events = POLLIN};
+    if (poll(&pfd, 1, 0) != 1 || !(pfd.revents & POLLIN)) return 0;
+    int n = -1;
+    if (ioctl(STDIN_FILENO, FIONREAD, &n) != 0 || n != 0) return 0;
+    char c;
+    return read(STDIN_FILENO, &c, 1) == 0;
+}
+
 /* Read one line with readline; NULL on EOF, LINE_INTERRUPTED on Ctrl-C. */
 static char *read_tty_line(const char *prompt)
 {
+    if (pending_tty_eof()) {
+        fputs(prompt, rl_outstream); /* as readline shows it before its EOF */
+        fflush(rl_outstream);
+        return NULL;
+    }
     g_line_ready = 0;
     g_line = NULL;
     g_prompt_sigint = 0; /* before the handler is installed: a Ctrl-C from now on counts */

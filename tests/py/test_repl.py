@@ -228,4 +228,23 @@ try:
 except OSError as e:
     check(False, f"history file not written: {e}")
 
+# Keys typed during a computation (type-ahead), ending in Ctrl-D: between two prompts the
+# terminal is in canonical mode, where the tty driver turns Ctrl-D into an end-of-file marker
+# (a NUL byte once readline takes the terminal). The line typed ahead runs, then the session
+# ends with status 0 -- it used to wait for input forever (lua/repl.c pending_tty_eof).
+child = pexpect.spawn(BIN, [], env=env, encoding="utf-8", dimensions=(40, 200), timeout=10)
+expect(child, r"ballast> ", "second session: prompt")
+child.sendline("y = 7; local t = os.clock() while os.clock() - t < 1.5 do end")
+time.sleep(0.5)
+child.sendline("y * 3")
+child.sendeof()
+expect(child, r"\r?\n\r?21\r\n", "line typed ahead during a computation runs")
+try:
+    child.expect(pexpect.EOF, timeout=10)
+    check(True, "Ctrl-D typed ahead during a computation ends the session")
+except pexpect.TIMEOUT:
+    check(False, f"Ctrl-D typed ahead ignored, screen: {child.before!r}")
+child.close()
+check(child.exitstatus == 0, f"exit status after type-ahead Ctrl-D {child.exitstatus}")
+
 finish_checks()
