@@ -15,6 +15,7 @@
 #include "assembly.h"
 #include "membudget.h"
 #include "progress.h"
+#include "sn_solve.h"
 
 void bl_modal_work_init(bl_modal_work *w, bl_ctx *ctx, cholmod_common *cc, int n, double sigma,
                         bl_modal_stats *stats)
@@ -51,6 +52,8 @@ void bl_modal_work_free(bl_modal_work *w)
     if (w->Y) cholmod_free_dense(&w->Y, w->cc);
     if (w->E) cholmod_free_dense(&w->E, w->cc);
     bl_free(w->ctx, w->Z);
+    bl_free(w->ctx, w->snw);
+    w->snw = NULL;
     w->Z = NULL;
     w->zcols = 0;
 }
@@ -175,6 +178,7 @@ int bl_modal_work_factor(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
         return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: factorization of K - sigma M failed: "
                             "%s", bl_cholmod_why(cc));
     w->stats->nnz_L = cc->lnz;
+    w->sn = bl_sn_solve_ok(w->L);
     if (w->L->minor < w->L->n) return factor_singular(w, w->L->minor, 0);
     double rc = cholmod_rcond(w->L, cc);
     if (!(rc > 1e-15)) return factor_singular(w, w->L->n, rc);
@@ -246,6 +250,21 @@ int bl_modal_solve_rhs(bl_modal_work *w, const double *B, double *Y, int k)
         w->stats->t_solve += bl_time_now() - t0;
         w->stats->nsolve_cols += k;
         return st;
+    }
+    if (w->sn) {   /* fe/sn_solve.c: 1.9x cholmod_solve2 on 16 right-hand sides, one thread */
+        if (!w->snw) {
+            w->snw = bl_malloc(w->ctx, sizeof(double) * bl_sn_solve_work((size_t)w->n, 2));
+            if (!w->snw) return BL_ENOMEM;
+        }
+        /* both cores when the iteration has them (not while a Sturm count runs beside) and
+         * there are two parts of 8 columns to give them */
+        int nt = k >= 16 && openblas_get_num_threads() > 1 ? 2 : 1;
+        if (!bl_sn_solve(w->L, B, Y, k, nt, w->snw) ||
+            !bl_sn_solve(w->L, B, Y, k, 1, w->snw)) {
+            w->stats->t_solve += bl_time_now() - t0;
+            w->stats->nsolve_cols += k;
+            return BL_OK;
+        }
     }
     dwrap(&bd, (double *)B, (size_t)w->n, (size_t)k);
     /* the workspaces are allocated here, checked: CHOLMOD 3.0 crashes when cholmod_solve2

@@ -28,7 +28,12 @@ static double check_kept_figures(cholmod_sparse *K, cholmod_sparse *M, bl_modes 
     for (int j = 0; j < m->nmodes; j++) r0[j] = m->resid[j], rmax = fmax(rmax, r0[j]);
     ASSERT_EQ_INT(bl_modal_residuals(ctx, &cc, K, M, m), 0);
     for (int j = 0; j < m->nmodes; j++) ASSERT_NEAR(r0[j], m->resid[j], 1e-3 * m->resid[j]);
-    ASSERT_NEAR(o0, m->orth_err, 1e-15);
+    /* the figure is max |(Phi^T M Phi - I)_ij| over inner products of M-unit vectors, each
+     * known to the rounding of its sum (~ eps = 2.2e-16 of the unit scale); kept and fresh
+     * entries come from two dgemm calls of different shapes ((c0 + k) x k in the locking
+     * test, nc x k here), which may accumulate differently: equal to a few eps absolute
+     * (seen: 2.1e-17 on a 6.9e-14 figure) */
+    ASSERT_ABS(o0, m->orth_err, 4.4e-16);
     free(r0);
     return rmax;
 }
