@@ -26,6 +26,7 @@
 #include "mesher.h"
 #include "modal.h"
 #include "model.h"
+#include "sn_solve.h"
 
 static long peak_rss_kb(void)
 {
@@ -75,6 +76,19 @@ static double floor_time(cholmod_sparse *K, cholmod_common *cc, int nmodes, int 
     double ts = bl_time_now() - t1;
     printf("  floor: factorization %.2f s + %d block solves of %d (2.5 x %d modes) %.2f s = "
            "%.2f s\n", tf, nb, b, nmodes, ts, tf + ts);
+    /* the same solves by ballast's kernels (core/fe/sn_solve.c): the floor is the faster */
+    if (bl_sn_solve_ok(L)) {
+        double *W = malloc(sizeof(double) * bl_sn_solve_work((size_t)n));
+        double *Yb = malloc(sizeof(double) * (size_t)n * b);
+        double t2 = bl_time_now();
+        for (int k = 0; W && Yb && k < nb; k++) bl_sn_solve(L, bx, Yb, b, W);
+        double tsn = bl_time_now() - t2;
+        printf("  floor: the same %d block solves by ballast's kernels (one thread) %.2f s = "
+               "%.2f s\n", nb, tsn, tf + tsn);
+        if (W && Yb && tsn < ts) ts = tsn;
+        free(W);
+        free(Yb);
+    }
     cholmod_free_dense(&B, cc);
     cholmod_free_dense(&X, cc);
     cholmod_free_dense(&Y, cc);

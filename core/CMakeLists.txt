@@ -26,9 +26,7 @@ function(bl_layer name)
   target_link_libraries(bl${name} PUBLIC ${ARGN})
 endfunction()
 
-# (Threads: fe/sn_solve.c splits a block solve's columns over two threads)
-find_package(Threads REQUIRED)
-bl_layer(fe      blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS Threads::Threads)
+bl_layer(fe      blbase bl_cholmod PkgConfig::LAPACKE PkgConfig::OPENBLAS)
 bl_layer(io      blfe blbase)
 
 # MPI + PETSc + SLEPc (Debian petsc-dev, slepc-dev, built with Open MPI and MUMPS): the

@@ -14,8 +14,9 @@
  * Backward, supernodes in reverse, column blocks j .. j+R-1 from the last one:
  *   acc_c = sum_{i >= j+R} L(i, j+c) z_{Ls[i]}                      (the kernel cols_kernel)
  *   z_{k1+j+c} = (z_{k1+j+c} - acc_c - sum_{j+c < q < j+R} L(j+q, j+c) z_{k1+j+q}) / L(j+c, j+c),
- *   c from R-1 down to 0 (Golub & Van Loan, Matrix Computations, 4th ed., §3.1: column- and
- *   row-oriented triangular substitution; §4.2 for the supernodal block form).
+ *   c from R-1 down to 0 (triangular substitution by rows and by columns: Golub & Van Loan,
+ *   Matrix Computations, 4th ed., §3.1; the supernodal block form is that of CHOLMOD's
+ *   cholmod_super_lsolve / cholmod_super_ltsolve, which hand the two parts to dtrsm / dgemm).
  * Each z is a row of 8 W doubles (W = 1 or 2 AVX-512 registers), so an update of one row by
  * one entry of L is W fused multiply-adds; a block keeps R W = 16 accumulators in registers
  * and reads each entry of L once per pass.  Partial blocks (at most one per supernode and
@@ -23,7 +24,6 @@
  */
 #include "sn_solve.h"
 
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -33,30 +33,60 @@
 #define T512 __attribute__((target("avx512f")))
 #endif
 
-#ifdef BL_SN_X86
-static int cpu_ok(void)
-{
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx512f");
-}
-#endif
-
-int bl_sn_solve_ok(const cholmod_factor *L)
+int bl_avx512_ok(void)
 {
 #ifdef BL_SN_X86
-    const char *e = getenv("BL_SN_SOLVE");
+    const char *e = getenv("BL_AVX512");
     if (e && !strcmp(e, "0")) return 0;
-    return L && L->is_super && L->is_ll && L->xtype == CHOLMOD_REAL &&
-           L->dtype == CHOLMOD_DOUBLE && L->itype == CHOLMOD_INT && L->x && L->s && cpu_ok();
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") != 0;
 #else
-    (void)L;
     return 0;
 #endif
 }
 
-size_t bl_sn_solve_work(size_t n, int nthreads)
+int bl_sn_solve_ok(const cholmod_factor *L)
 {
-    return n * 16 * (size_t)(nthreads > 1 ? 2 : 1);
+    return L && L->is_super && L->is_ll && L->xtype == CHOLMOD_REAL &&
+           L->dtype == CHOLMOD_DOUBLE && L->itype == CHOLMOD_INT && L->x && L->s &&
+           bl_avx512_ok();
+}
+
+#define TILE 64
+
+void bl_rows_gather(const double *B, size_t n, int nb, const int *P, double *Z, int S)
+{
+    for (size_t r0 = 0; r0 < n; r0 += TILE) {
+        size_t r1 = n - r0 < TILE ? n : r0 + TILE;
+        for (int q = 0; q < nb; q++) {
+            const double *b = B + (size_t)q * n;
+            if (P)
+                for (size_t r = r0; r < r1; r++) Z[r * S + q] = b[P[r]];
+            else
+                for (size_t r = r0; r < r1; r++) Z[r * S + q] = b[r];
+        }
+        for (int q = nb; q < S; q++)
+            for (size_t r = r0; r < r1; r++) Z[r * S + q] = 0;
+    }
+}
+
+void bl_rows_scatter(const double *Z, int S, size_t n, int nb, const int *P, double *Y)
+{
+    for (size_t r0 = 0; r0 < n; r0 += TILE) {
+        size_t r1 = n - r0 < TILE ? n : r0 + TILE;
+        for (int q = 0; q < nb; q++) {
+            double *y = Y + (size_t)q * n;
+            if (P)
+                for (size_t r = r0; r < r1; r++) y[P[r]] = Z[r * S + q];
+            else
+                for (size_t r = r0; r < r1; r++) y[r] = Z[r * S + q];
+        }
+    }
+}
+
+size_t bl_sn_solve_work(size_t n)
+{
+    return n * 16;
 }
 
 #ifdef BL_SN_X86
@@ -215,68 +245,29 @@ T512 static void solve16(const cholmod_factor *L, double *Z)
     backward(L, Z, 2);
 }
 
-typedef struct {
-    const cholmod_factor *L;
-    const double *B;
-    double *Y, *Z;
-    int c0, c1;   /* this part's columns */
-} part;
-
-/* columns c0 .. c1-1 in chunks of 16 (the last one of 8 when it holds at most 8; a chunk is
- * padded with zero columns) */
-static void *solve_part(void *arg)
+/* columns in chunks of 16 (the last one of 8 when it holds at most 8), padded with zero
+ * columns */
+int bl_sn_solve(const cholmod_factor *L, const double *B, double *Y, int k, double *work)
 {
-    part *p = arg;
-    size_t n = p->L->n;
-    const int *P = p->L->Perm;
-    for (int c = p->c0; c < p->c1;) {
-        int m = p->c1 - c, S = m <= 8 ? 8 : 16, nb = m < S ? m : S;
-        double *Z = p->Z;
-        for (size_t k = 0; k < n; k++) {
-            const double *b = p->B + (P ? (size_t)P[k] : k) + (size_t)c * n;
-            double *z = Z + k * S;
-            int q = 0;
-            for (; q < nb; q++) z[q] = b[(size_t)q * n];
-            for (; q < S; q++) z[q] = 0;
-        }
-        if (S == 8) solve8(p->L, Z);
-        else solve16(p->L, Z);
-        for (size_t k = 0; k < n; k++) {
-            double *y = p->Y + (P ? (size_t)P[k] : k) + (size_t)c * n;
-            const double *z = Z + k * S;
-            for (int q = 0; q < nb; q++) y[(size_t)q * n] = z[q];
-        }
+    if (!bl_sn_solve_ok(L)) return -1;
+    size_t n = L->n;
+    const int *P = L->Perm;
+    for (int c = 0; c < k;) {
+        int m = k - c, S = m <= 8 ? 8 : 16, nb = m < S ? m : S;
+        bl_rows_gather(B + (size_t)c * n, n, nb, P, work, S);
+        if (S == 8) solve8(L, work);
+        else solve16(L, work);
+        bl_rows_scatter(work, S, n, nb, P, Y + (size_t)c * n);
         c += nb;
     }
-    return NULL;
-}
-
-int bl_sn_solve(const cholmod_factor *L, const double *B, double *Y, int k, int nthreads,
-                double *work)
-{
-    if (!cpu_ok() || !L->is_super || !L->is_ll) return -1;
-    size_t n = L->n;
-    if (nthreads < 2 || k < 2) {
-        part p = {L, B, Y, work, 0, k};
-        solve_part(&p);
-        return 0;
-    }
-    /* two parts of whole 8-column chunks where possible (16 -> 8 + 8) */
-    int h = k >= 16 ? (k / 2 + 7) / 8 * 8 : k / 2;
-    part p[2] = {{L, B, Y, work, 0, h}, {L, B, Y, work + n * 16, h, k}};
-    pthread_t t;
-    if (pthread_create(&t, NULL, solve_part, &p[1])) return -1;
-    solve_part(&p[0]);
-    pthread_join(t, NULL);
     return 0;
 }
 
 #else
 
-int bl_sn_solve(const cholmod_factor *L, const double *B, double *Y, int k, int nthreads,
-                double *work)
+int bl_sn_solve(const cholmod_factor *L, const double *B, double *Y, int k, double *work)
 {
-    (void)L, (void)B, (void)Y, (void)k, (void)nthreads, (void)work;
+    (void)L, (void)B, (void)Y, (void)k, (void)work;
     return -1;
 }
 

@@ -16,6 +16,7 @@
 #include "membudget.h"
 #include "progress.h"
 #include "sn_solve.h"
+#include "sym_spmm.h"
 
 void bl_modal_work_init(bl_modal_work *w, bl_ctx *ctx, cholmod_common *cc, int n, double sigma,
                         bl_modal_stats *stats)
@@ -53,7 +54,8 @@ void bl_modal_work_free(bl_modal_work *w)
     if (w->E) cholmod_free_dense(&w->E, w->cc);
     bl_free(w->ctx, w->Z);
     bl_free(w->ctx, w->snw);
-    w->snw = NULL;
+    bl_free(w->ctx, w->spw);
+    w->snw = w->spw = NULL;
     w->Z = NULL;
     w->zcols = 0;
 }
@@ -230,6 +232,17 @@ int bl_modal_mmul(bl_modal_work *w, cholmod_sparse *A, const double *X, double *
     cholmod_dense xd, yd;
     double one[2] = {1, 0}, zero[2] = {0, 0};
     double t0 = bl_time_now();
+    if (bl_sym_spmm_ok(A)) {   /* fe/sym_spmm.c: A read once per 16 columns, AVX-512 */
+        if (!w->spw) {
+            w->spw = bl_malloc(w->ctx, sizeof(double) * bl_sym_spmm_work((size_t)w->n));
+            if (!w->spw) return BL_ENOMEM;
+        }
+        if (!bl_sym_spmm(A, X, Y, k, w->spw)) {
+            w->stats->t_mmul += bl_time_now() - t0;
+            w->stats->nmmul_cols += k;
+            return BL_OK;
+        }
+    }
     dwrap(&xd, (double *)X, (size_t)w->n, (size_t)k);
     dwrap(&yd, Y, (size_t)w->n, (size_t)k);
     if (!cholmod_sdmult(A, 0, one, zero, &xd, &yd, w->cc))
@@ -253,14 +266,10 @@ int bl_modal_solve_rhs(bl_modal_work *w, const double *B, double *Y, int k)
     }
     if (w->sn) {   /* fe/sn_solve.c: 1.9x cholmod_solve2 on 16 right-hand sides, one thread */
         if (!w->snw) {
-            w->snw = bl_malloc(w->ctx, sizeof(double) * bl_sn_solve_work((size_t)w->n, 2));
+            w->snw = bl_malloc(w->ctx, sizeof(double) * bl_sn_solve_work((size_t)w->n));
             if (!w->snw) return BL_ENOMEM;
         }
-        /* both cores when the iteration has them (not while a Sturm count runs beside) and
-         * there are two parts of 8 columns to give them */
-        int nt = k >= 16 && openblas_get_num_threads() > 1 ? 2 : 1;
-        if (!bl_sn_solve(w->L, B, Y, k, nt, w->snw) ||
-            !bl_sn_solve(w->L, B, Y, k, 1, w->snw)) {
+        if (!bl_sn_solve(w->L, B, Y, k, w->snw)) {
             w->stats->t_solve += bl_time_now() - t0;
             w->stats->nsolve_cols += k;
             return BL_OK;

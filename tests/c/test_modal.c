@@ -364,8 +364,17 @@ static void test_threads(void)
     if (m[0] && m[1]) {
         ASSERT_EQ_INT(m[0]->nmodes, m[1]->nmodes);
         ASSERT_EQ_INT(m[0]->sturm_count, m[1]->sturm_count);
-        for (int k = 0; k < m[0]->nmodes && k < m[1]->nmodes; k++)
-            ASSERT_NEAR(m[0]->lambda[k], m[1]->lambda[k], 1e-11);
+        /* to rounding: on this rod a Rayleigh quotient x^T K x carries ~eps (2/h) / (lambda h)
+         * / sqrt(n) ~ 3e-11 of relative rounding (the entries of K x cancel to 1e-8 of K's),
+         * so both thread counts are checked against the closed form to 1e-10 (as in test_rod)
+         * and against each other to 5e-11 (seen: 1.3e-11 and 3.8e-13 from the closed form
+         * for lambda_2 with one and two threads) */
+        double h = 1.0 / 20001;
+        for (int k = 0; k < m[0]->nmodes && k < m[1]->nmodes; k++) {
+            ASSERT_NEAR(m[0]->lambda[k], rod1d_lambda(k + 1, h, 0), 1e-10);
+            ASSERT_NEAR(m[1]->lambda[k], rod1d_lambda(k + 1, h, 0), 1e-10);
+            ASSERT_NEAR(m[0]->lambda[k], m[1]->lambda[k], 5e-11);
+        }
         /* non-repeated eigenvalues: the vectors agree up to sign */
         int n = m[0]->ndof, checked = 0;
         for (int k = 0; k + 1 < m[0]->nmodes; k++) {

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "assembly.h"
 #include "element.h"
 #include "mesher.h"
 #include "model.h"
@@ -44,6 +45,20 @@ static inline bl_model *test_slab_model(bl_ctx *ctx, int nx, int ny, int nz, int
     *beam_nodes = nodes;
     *nbn = nn;
     return m;
+}
+
+/* The same slab (no damping) with K and M assembled, for the tests of the sparse kernels:
+ * *m receives the model (the caller frees it and the assembly); NULL if a step failed. */
+static inline bl_assembly *test_slab_assembled(bl_ctx *ctx, int nx, int ny, int nz, int nbeam,
+                                               bl_model **m)
+{
+    int *bn = NULL, nbn = 0;
+    *m = test_slab_model(ctx, nx, ny, nz, nbeam, 0, 0, &bn, &nbn);
+    bl_free(ctx, bn);
+    bl_assembly *a = NULL;
+    if (bl_assembly_new(ctx, *m, &a) || bl_assembly_build(a, BL_ASM_K | BL_ASM_M))
+        bl_assembly_free(&a);
+    return a;
 }
 
 #endif

@@ -2,8 +2,8 @@
  * test_sn_solve.c -- the supernodal block solve of core/fe/sn_solve.c against CHOLMOD's own
  * (cholmod_solve2 on the same factor) and against the residual ||A X - B|| (cholmod_sdmult),
  * for every column count the kernels split differently (1 .. 40: chunks of 8 and 16, padded
- * chunks, two threads), in place and not; a chain whose supernodes are single columns (only
- * the partial-block paths); the environment switch BL_SN_SOLVE=0; and a modal solve that
+ * chunks), in place and not; a chain whose supernodes are single columns (only
+ * the partial-block paths); the environment switch BL_AVX512=0; and a modal solve that
  * gives the same modes with either solve.
  */
 #include <cholmod.h>
@@ -26,7 +26,7 @@ static double urand(unsigned long long *r)
 
 /* max |Y - X| / max |X| with X from cholmod_solve2, and max_j ||A y_j - b_j|| / ||b_j|| */
 static void check_solve(cholmod_sparse *A, cholmod_factor *L, cholmod_common *cc, int k,
-                        int nt, int inplace, const char *what)
+                        int inplace, const char *what)
 {
     size_t n = A->nrow;
     cholmod_dense *B = cholmod_allocate_dense(n, (size_t)k, n, CHOLMOD_REAL, cc);
@@ -35,9 +35,9 @@ static void check_solve(cholmod_sparse *A, cholmod_factor *L, cholmod_common *cc
     for (size_t i = 0; i < n * (size_t)k; i++) b[i] = urand(&r);
     cholmod_dense *X = cholmod_solve(CHOLMOD_A, L, B, cc);
     double *Y = malloc(sizeof(double) * n * (size_t)k);
-    double *W = malloc(sizeof(double) * bl_sn_solve_work(n, nt));
+    double *W = malloc(sizeof(double) * bl_sn_solve_work(n));
     if (inplace) memcpy(Y, b, sizeof(double) * n * (size_t)k);
-    ASSERT_EQ_INT(bl_sn_solve(L, inplace ? Y : b, Y, k, nt, W), 0);
+    ASSERT_EQ_INT(bl_sn_solve(L, inplace ? Y : b, Y, k, W), 0);
     double e = 0, m = 0;
     const double *x = X->x;
     for (size_t i = 0; i < n * (size_t)k; i++) e = fmax(e, fabs(x[i] - Y[i])), m = fmax(m, fabs(x[i]));
@@ -55,8 +55,8 @@ static void check_solve(cholmod_sparse *A, cholmod_factor *L, cholmod_common *cc
         }
         res = fmax(res, sqrt(rn / bn));
     }
-    printf("%-10s k=%2d threads=%d %s: |Y - X_cholmod| / |X| = %.2e, residual %.2e\n", what, k,
-           nt, inplace ? "in place" : "        ", e / m, res);
+    printf("%-10s k=%2d %s: |Y - X_cholmod| / |X| = %.2e, residual %.2e\n", what, k,
+           inplace ? "in place" : "        ", e / m, res);
     ASSERT_TRUE(e / m <= 1e-12);
     ASSERT_TRUE(res <= 1e-10);
     free(Y);
@@ -79,12 +79,10 @@ static cholmod_factor *factor_ll(cholmod_sparse *A, cholmod_common *cc)
 int main(void)
 {
     bl_ctx *ctx = bl_ctx_new();
-    int *bn = NULL, nbn = 0;
-    bl_model *m = test_slab_model(ctx, 16, 8, 6, 20, 0, 0, &bn, &nbn);
-    bl_free(ctx, bn);
-    bl_assembly *a = NULL;
-    ASSERT_EQ_INT(bl_assembly_new(ctx, m, &a), BL_OK);
-    ASSERT_EQ_INT(bl_assembly_build(a, BL_ASM_K | BL_ASM_M), BL_OK);
+    bl_model *m = NULL;
+    bl_assembly *a = test_slab_assembled(ctx, 16, 8, 6, 20, &m);
+    ASSERT_TRUE(a != NULL);
+    if (!a) return BL_TEST_END();
     cholmod_common *cc = &a->cc;
     cholmod_factor *L = factor_ll(a->K, cc);
 
@@ -100,10 +98,9 @@ int main(void)
             if ((size_t)(super[s + 1] - super[s]) > big) big = (size_t)(super[s + 1] - super[s]);
         ASSERT_TRUE(big >= 64);   /* full blocks of both kernels are exercised */
         const int ks[] = {1, 2, 3, 7, 8, 9, 13, 16, 17, 21, 24, 32, 40};
-        for (size_t i = 0; i < sizeof ks / sizeof *ks; i++)
-            for (int nt = 1; nt <= 2; nt++) check_solve(a->K, L, cc, ks[i], nt, 0, "slab");
-        check_solve(a->K, L, cc, 16, 2, 1, "slab");
-        check_solve(a->K, L, cc, 5, 1, 1, "slab");
+        for (size_t i = 0; i < sizeof ks / sizeof *ks; i++) check_solve(a->K, L, cc, ks[i], 0, "slab");
+        check_solve(a->K, L, cc, 16, 1, "slab");
+        check_solve(a->K, L, cc, 5, 1, "slab");
 
         /* a chain (tridiagonal 2.5, -1): supernodes of one column, partial blocks only */
         int nc = 700;
@@ -129,28 +126,27 @@ int main(void)
         ASSERT_TRUE(LC->nsuper >= (size_t)nc / 2);
         ASSERT_EQ_INT(bl_sn_solve_ok(LC), 1);
         printf("chain: n = %d, %zu supernodes\n", nc, LC->nsuper);
-        for (int k = 1; k <= 16; k += 15)
-            for (int nt = 1; nt <= 2; nt++) check_solve(C, LC, cc, k, nt, 0, "chain");
+        for (int k = 1; k <= 16; k += 15) check_solve(C, LC, cc, k, 0, "chain");
         cholmod_free_factor(&LC, cc);
         cholmod_free_sparse(&C, cc);
         cholmod_free_triplet(&T, cc);
 
         /* the switch back to CHOLMOD's solve */
-        setenv("BL_SN_SOLVE", "0", 1);
+        setenv("BL_AVX512", "0", 1);
         ASSERT_EQ_INT(bl_sn_solve_ok(L), 0);
-        unsetenv("BL_SN_SOLVE");
+        unsetenv("BL_AVX512");
         ASSERT_EQ_INT(bl_sn_solve_ok(L), 1);
 
         /* a modal solve of the slab (40 modes, block 8) with either solve: the same modes */
         bl_modes *md[2] = {NULL, NULL};
         bl_modal_stats st[2];
         for (int v = 0; v < 2; v++) {
-            if (!v) setenv("BL_SN_SOLVE", "0", 1);
+            if (!v) setenv("BL_AVX512", "0", 1);
             bl_modal_opts o;
             bl_modal_opts_default(&o);
             o.count = 40;
             ASSERT_EQ_INT(bl_modal_solve(ctx, cc, a->K, a->M, &o, &md[v], &st[v]), BL_OK);
-            unsetenv("BL_SN_SOLVE");
+            unsetenv("BL_AVX512");
         }
         if (md[0] && md[1]) {
             ASSERT_EQ_INT(md[0]->nmodes, 40);
@@ -171,7 +167,7 @@ int main(void)
         bl_modes_free(&md[1]);
     } else {
         double y = 0, w[16], b = 1;
-        ASSERT_EQ_INT(bl_sn_solve(L, &b, &y, 1, 1, w), -1);   /* refused: fallback */
+        ASSERT_EQ_INT(bl_sn_solve(L, &b, &y, 1, w), -1);   /* refused: fallback */
     }
     cholmod_free_factor(&L, cc);
     bl_assembly_free(&a);
