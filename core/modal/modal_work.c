@@ -225,14 +225,15 @@ static void dwrap(cholmod_dense *d, double *x, size_t nrow, size_t ncol)
 
 int bl_modal_mmul(bl_modal_work *w, cholmod_sparse *A, const double *X, double *Y, int k)
 {
-    /* cholmod_sdmult, single-threaded: a threaded row-major kernel (both triangles per
-     * stored entry, one thread per column panel) measured slower on the 2-core build
-     * machine even when quiet -- products 1.79 s vs 1.01 s at 37 908 DOF, 6.56 s vs ~4.5 s at
-     * 61 731 DOF -- so it was removed (docs/theory/modal.md §3) */
+    /* fe/sym_spmm.c on the calling thread (AVX-512), else cholmod_sdmult.  A threaded
+     * row-major kernel without AVX-512 (one thread per column panel) measured slower than
+     * cholmod_sdmult on the 2-core build machine -- products 1.79 s vs 1.01 s at 37 908 DOF --
+     * and was removed; the AVX-512 kernel on one thread takes half the time of sdmult
+     * (docs/theory/modal.md §3) */
     cholmod_dense xd, yd;
     double one[2] = {1, 0}, zero[2] = {0, 0};
     double t0 = bl_time_now();
-    if (bl_sym_spmm_ok(A)) {   /* fe/sym_spmm.c: A read once per 16 columns, AVX-512 */
+    if (bl_sym_spmm_ok(A)) {   /* A read once per 16 columns */
         if (!w->spw) {
             w->spw = bl_malloc(w->ctx, sizeof(double) * bl_sym_spmm_work((size_t)w->n));
             if (!w->spw) return BL_ENOMEM;
