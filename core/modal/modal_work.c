@@ -35,10 +35,13 @@ void bl_modal_work_sturm_join(bl_modal_work *w)
 {
     if (!w->sturm_async) return;
     double t_run = 0;
+    /* the iteration ran on one BLAS thread beside the count; from here the count's own BLAS
+     * calls (its fronts' dgemm, most of its work near the end) may take every core while this
+     * thread waits (OpenBLAS's thread count is global; a call in progress keeps its own) */
+    openblas_set_num_threads(w->stats->threads);
     w->sturm_status = bl_sturm_async_join(w->ctx, &w->sturm_async, &w->sturm_s, &w->sturm_cnt,
                                           &t_run);
     w->sturm_have = 1;
-    openblas_set_num_threads(w->stats->threads);   /* the iteration ran on one beside it */
     w->stats->t_sturm_beside += t_run;
     w->stats->nsturm++;
 }
