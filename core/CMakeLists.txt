@@ -16,7 +16,9 @@
 file(GLOB BL_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_library(blbase STATIC ${BL_BASE_SOURCES})
 target_include_directories(blbase PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(blbase PUBLIC m)
+# (Threads: ctx.c populates large blocks from a helper thread)
+find_package(Threads REQUIRED)
+target_link_libraries(blbase PUBLIC m Threads::Threads)
 
 # bl_layer(NAME dep...): the static library bl<NAME> from core/<NAME>/*.c seeing only deps.
 function(bl_layer name)

@@ -13,6 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <pthread.h>
+#include <unistd.h>
 #include <time.h>
 
 #define BL_HDR 16 /* keeps 16-byte alignment of the user block */
@@ -181,6 +183,22 @@ static void account(bl_ctx *ctx, size_t add, size_t sub)
     if (add) ctx->alloc_count++;
 }
 
+#ifdef MADV_POPULATE_WRITE
+/* The helper of bl_mem_advise_huge: populate [a, a + n) in chunks from its start; it stops at
+ * the first failure (the block was freed: ENOMEM, nothing else happens).  The range travels
+ * in the argument itself, a 2 MB-aligned address with the length in 2 MB pages in its low 21
+ * bits (so nothing is allocated for a thread that may outlive the caller's interest). */
+static void *prefault_run(void *arg)
+{
+    const uintptr_t page = (uintptr_t)2 << 20;
+    uintptr_t a = (uintptr_t)arg & ~(page - 1);
+    size_t n = ((uintptr_t)arg & (page - 1)) * page, chunk = (size_t)32 << 20;
+    for (size_t o = 0; o < n; o += chunk)
+        if (madvise((void *)(a + o), n - o < chunk ? n - o : chunk, MADV_POPULATE_WRITE)) break;
+    return NULL;
+}
+#endif
+
 void bl_mem_advise_huge(void *p, size_t size)
 {
 #ifdef MADV_HUGEPAGE
@@ -188,6 +206,19 @@ void bl_mem_advise_huge(void *p, size_t size)
     if (!p || size < BL_HUGE_MIN) return;
     uintptr_t a = ((uintptr_t)p + page - 1) & ~(page - 1), e = ((uintptr_t)p + size) & ~(page - 1);
     if (e > a) (void)madvise((void *)a, e - a, MADV_HUGEPAGE);   /* advice: failure is harmless */
+#ifdef MADV_POPULATE_WRITE
+    size_t np = (e - a) / page;   /* (at most 2^21 - 1 pages: 4 TB) */
+    if (size < BL_PREFAULT_MIN || e <= a || np >= page || sysconf(_SC_NPROCESSORS_ONLN) < 2)
+        return;
+    pthread_attr_t at;
+    pthread_t t;
+    if (pthread_attr_init(&at)) return;
+    pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
+    pthread_attr_setstacksize(&at, (size_t)64 << 10);
+    /* no thread: the pages come on first touch, as without the helper */
+    (void)pthread_create(&t, &at, prefault_run, (void *)(a | np));
+    pthread_attr_destroy(&at);
+#endif
 #else
     (void)p, (void)size;
 #endif

@@ -111,8 +111,17 @@ void bl_free(bl_ctx *ctx, void *p);
  * [p, p + size) when it is at least BL_HUGE_MIN bytes; no effect elsewhere.  First touch of
  * a 4 kB page costs ~15 us on the paravirtualized build machines (512 MB: 2.0 s against
  * 0.2 s with huge pages, measured), and Debian's default THP mode is "madvise", so large
- * arrays ask for them: bl_malloc/bl_realloc do, and so do CHOLMOD's hooks (cholmod_hooks.c). */
+ * arrays ask for them: bl_malloc/bl_realloc do, and so do CHOLMOD's hooks (cholmod_hooks.c).
+ * The host behind these VMs backs guest memory lazily, so even a huge page costs ~1.6 ms per
+ * MB when first touched (measured; 1.0 ms per MB when two threads touch).  A block of
+ * BL_PREFAULT_MIN bytes or more (a factor's values, a Lanczos basis) is therefore also
+ * populated by a detached helper thread (madvise MADV_POPULATE_WRITE, in 32 MB chunks from
+ * its start) on machines with two cores or more: the faults are taken on the other core while
+ * the caller starts filling the block from its start.  Populating changes no data (it maps
+ * zero pages where none are mapped yet and leaves mapped ones alone), so it may run while
+ * the block is written; it stops when the block is freed. */
 #define BL_HUGE_MIN ((size_t)8 << 20)
+#define BL_PREFAULT_MIN ((size_t)64 << 20)
 void bl_mem_advise_huge(void *p, size_t size);
 /* Grow the array *arr of entries of sz bytes, capacity *cap, to hold at least `need`
  * entries: the capacity doubles (from 16); new entries are NOT initialized (zeroing the

@@ -3,6 +3,9 @@
  * allocation accounting (exact byte counts: the accounting is the thing under test).
  */
 #include <stdint.h>
+#include <sys/mman.h>
+#include <time.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -147,11 +150,52 @@ static void test_huge_pages(void)
     bl_ctx_free(&c);
 }
 
+/* A block of BL_PREFAULT_MIN bytes or more is populated by a helper thread (ctx.h): its pages
+ * become resident without being touched here, and bytes written while the helper runs are
+ * kept (populating changes no data).  Under AddressSanitizer only the contents are checked. */
+static void test_prefault(void)
+{
+    bl_ctx *c = bl_ctx_new();
+    size_t n = (size_t)128 << 20, pg = (size_t)sysconf(_SC_PAGESIZE);
+    unsigned char *big = bl_malloc(c, n);
+    ASSERT_TRUE(big != NULL);
+    if (!big) return;
+    /* markers in the first quarter only (a touched byte maps its whole 2 MB huge page) */
+    for (size_t o = 0; o < n / 4; o += (size_t)1 << 20) big[o] = (unsigned char)(o >> 20 | 1);
+    /* the pages of the middle 64 MB, which this test does not touch */
+    unsigned char *lo = big + n / 4, *vec = malloc(n / 2 / pg + 1);
+    uintptr_t a = ((uintptr_t)lo + pg - 1) & ~(uintptr_t)(pg - 1);
+    size_t len = n / 2 - pg, res = 0, tot = len / pg;
+    double t0 = bl_time_now();
+    while (bl_time_now() - t0 < 20) {
+        res = 0;
+        if (mincore((void *)a, len, vec) == 0)
+            for (size_t i = 0; i < tot; i++) res += vec[i] & 1;
+        if (res == tot) break;
+        struct timespec d = {0, 20000000};
+        nanosleep(&d, NULL);
+    }
+    int sched = sysconf(_SC_NPROCESSORS_ONLN) >= 2;
+#if defined(__SANITIZE_ADDRESS__)
+    sched = 0;
+#endif
+    printf("prefault: %zu of %zu pages resident after %.2f s (%s)\n", res, tot,
+           bl_time_now() - t0, sched ? "checked" : "not checked here");
+    if (sched) ASSERT_EQ_INT(res, tot);
+    size_t bad = 0;
+    for (size_t o = 0; o < n / 4; o += (size_t)1 << 20) bad += big[o] != (unsigned char)(o >> 20 | 1);
+    ASSERT_EQ_INT(bad, 0);
+    free(vec);
+    bl_free(c, big);
+    bl_ctx_free(&c);
+}
+
 int main(void)
 {
     test_messages();
     test_interrupt_and_stats();
     test_alloc();
     test_huge_pages();
+    test_prefault();
     return BL_TEST_END();
 }
