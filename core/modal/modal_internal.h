@@ -25,8 +25,8 @@ typedef struct bl_modal_work {
     double *Z;               /* n x zcols scratch (M X, Gram products) */
     int zcols;
     cholmod_dense *X, *Y, *E; /* cholmod_solve2 workspaces (owned) */
-    int sn;                  /* 1: block solves by bl_sn_solve (fe/sn_solve.h), else CHOLMOD's */
-    double *snw;             /* its scratch (owned; bl_sn_solve_work(n) doubles) */
+    double *snw;             /* scratch of the block solves by bl_sn_solve (fe/sn_solve.h;
+                                owned, bl_sn_solve_work(n) doubles) */
     double *spw;             /* scratch of the products by bl_sym_spmm (fe/sym_spmm.h; owned) */
     uint64_t rng;            /* xorshift64* state: reproducible start blocks */
     double range_s;          /* range mode: (2 pi fmax)^2 and the number of eigenvalues */

@@ -183,7 +183,6 @@ int bl_modal_work_factor(bl_modal_work *w, cholmod_sparse *K, cholmod_sparse *M,
         return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: factorization of K - sigma M failed: "
                             "%s", bl_cholmod_why(cc));
     w->stats->nnz_L = cc->lnz;
-    w->sn = bl_sn_solve_ok(w->L);
     if (w->L->minor < w->L->n) return factor_singular(w, w->L->minor, 0);
     double rc = cholmod_rcond(w->L, cc);
     if (!(rc > 1e-15)) return factor_singular(w, w->L->n, rc);
@@ -226,59 +225,44 @@ static void dwrap(cholmod_dense *d, double *x, size_t nrow, size_t ncol)
     d->dtype = CHOLMOD_DOUBLE;
 }
 
-int bl_modal_mmul(bl_modal_work *w, cholmod_sparse *A, const double *X, double *Y, int k)
+/* Y = A X by cholmod_sdmult */
+static int mmul_cholmod(bl_modal_work *w, cholmod_sparse *A, const double *X, double *Y, int k)
 {
-    /* fe/sym_spmm.c on the calling thread (AVX-512), else cholmod_sdmult.  A threaded
-     * row-major kernel without AVX-512 (one thread per column panel) measured slower than
-     * cholmod_sdmult on the 2-core build machine -- products 1.79 s vs 1.01 s at 37 908 DOF --
-     * and was removed; the AVX-512 kernel on one thread takes half the time of sdmult
-     * (docs/theory/modal.md §3) */
     cholmod_dense xd, yd;
     double one[2] = {1, 0}, zero[2] = {0, 0};
-    double t0 = bl_time_now();
-    if (bl_sym_spmm_ok(A)) {   /* A read once per 16 columns */
-        if (!w->spw) {
-            w->spw = bl_malloc(w->ctx, sizeof(double) * bl_sym_spmm_work((size_t)w->n));
-            if (!w->spw) return BL_ENOMEM;
-        }
-        if (!bl_sym_spmm(A, X, Y, k, w->spw)) {
-            w->stats->t_mmul += bl_time_now() - t0;
-            w->stats->nmmul_cols += k;
-            return BL_OK;
-        }
-    }
     dwrap(&xd, (double *)X, (size_t)w->n, (size_t)k);
     dwrap(&yd, Y, (size_t)w->n, (size_t)k);
     if (!cholmod_sdmult(A, 0, one, zero, &xd, &yd, w->cc))
         return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: sparse product failed: %s",
                             bl_cholmod_why(w->cc));
+    return BL_OK;
+}
+
+int bl_modal_mmul(bl_modal_work *w, cholmod_sparse *A, const double *X, double *Y, int k)
+{
+    /* fe/sym_spmm.c on the calling thread (AVX-512: A read once per 16 columns, half the
+     * time of cholmod_sdmult), else cholmod_sdmult.  A threaded row-major kernel without
+     * AVX-512 (one thread per column panel) measured slower than cholmod_sdmult on the
+     * 2-core build machine -- products 1.79 s vs 1.01 s at 37 908 DOF -- and was removed
+     * (docs/theory/modal.md §3) */
+    double t0 = bl_time_now();
+    int st;
+    if (bl_sym_spmm_ok(A)) {
+        if (!w->spw &&
+            !(w->spw = bl_malloc(w->ctx, sizeof(double) * bl_sym_spmm_work((size_t)w->n))))
+            return BL_ENOMEM;
+        st = bl_sym_spmm(A, X, Y, k, w->spw) ? mmul_cholmod(w, A, X, Y, k) : BL_OK;
+    } else st = mmul_cholmod(w, A, X, Y, k);
+    if (st) return st;
     w->stats->t_mmul += bl_time_now() - t0;
     w->stats->nmmul_cols += k;
     return BL_OK;
 }
 
-int bl_modal_solve_rhs(bl_modal_work *w, const double *B, double *Y, int k)
+/* Y = A^{-1} B by cholmod_solve2 with the factor w->L */
+static int solve_cholmod(bl_modal_work *w, const double *B, double *Y, int k)
 {
     cholmod_dense bd;
-    double t0 = bl_time_now();   /* (the M product before it is timed in t_mmul) */
-    if (w->F) {   /* band solve: MUMPS LDL^T, in place */
-        if (Y != B) memmove(Y, B, sizeof(double) * (size_t)w->n * k);
-        int st = bl_ldl_solve(w->F, Y, k);
-        w->stats->t_solve += bl_time_now() - t0;
-        w->stats->nsolve_cols += k;
-        return st;
-    }
-    if (w->sn) {   /* fe/sn_solve.c: 1.9x cholmod_solve2 on 16 right-hand sides, one thread */
-        if (!w->snw) {
-            w->snw = bl_malloc(w->ctx, sizeof(double) * bl_sn_solve_work((size_t)w->n));
-            if (!w->snw) return BL_ENOMEM;
-        }
-        if (!bl_sn_solve(w->L, B, Y, k, w->snw)) {
-            w->stats->t_solve += bl_time_now() - t0;
-            w->stats->nsolve_cols += k;
-            return BL_OK;
-        }
-    }
     dwrap(&bd, (double *)B, (size_t)w->n, (size_t)k);
     /* the workspaces are allocated here, checked: CHOLMOD 3.0 crashes when cholmod_solve2
      * itself fails to allocate Y (found by failure injection, tests/c/test_fault_inject.c) */
@@ -297,9 +281,25 @@ int bl_modal_solve_rhs(bl_modal_work *w, const double *B, double *Y, int k)
         return bl_ctx_error(w->ctx, BL_ENOMEM, "modal: block solve failed: %s",
                             bl_cholmod_why(w->cc));
     memcpy(Y, w->X->x, sizeof(double) * (size_t)w->n * k);
+    return BL_OK;
+}
+
+int bl_modal_solve_rhs(bl_modal_work *w, const double *B, double *Y, int k)
+{
+    double t0 = bl_time_now();   /* (the M product before it is timed in t_mmul) */
+    int st;
+    if (w->F) {   /* band solve: MUMPS LDL^T, in place */
+        if (Y != B) memmove(Y, B, sizeof(double) * (size_t)w->n * k);
+        st = bl_ldl_solve(w->F, Y, k);
+    } else if (bl_sn_solve_ok(w->L)) {   /* fe/sn_solve.c: 1.9x cholmod_solve2 on 16 RHS */
+        if (!w->snw &&
+            !(w->snw = bl_malloc(w->ctx, sizeof(double) * bl_sn_solve_work((size_t)w->n))))
+            return BL_ENOMEM;
+        st = bl_sn_solve(w->L, B, Y, k, w->snw) ? solve_cholmod(w, B, Y, k) : BL_OK;
+    } else st = solve_cholmod(w, B, Y, k);
     w->stats->t_solve += bl_time_now() - t0;
     w->stats->nsolve_cols += k;
-    return BL_OK;
+    return st;
 }
 
 int bl_modal_opinv(bl_modal_work *w, const double *X, double *Y, int k)
